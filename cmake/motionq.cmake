@@ -1,0 +1,48 @@
+# One helper per target kind, in the spirit of Abseil's absl_cc_library.
+# Every project target gets the same warnings; system headers stay quiet.
+
+set(MOTIONQ_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+# motionq_library(NAME SRCS ... DEPS ...): a static library motionq_NAME, alias motionq::NAME.
+function(motionq_library name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
+  add_library(motionq_${name} STATIC ${ARG_SRCS})
+  add_library(motionq::${name} ALIAS motionq_${name})
+  target_include_directories(motionq_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_options(motionq_${name} PRIVATE ${MOTIONQ_WARNINGS})
+  target_link_libraries(motionq_${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+# motionq_binary(NAME SRCS ... DEPS ...): an executable in build/bin.
+function(motionq_binary name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SRCS})
+  target_compile_options(${name} PRIVATE ${MOTIONQ_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+endfunction()
+
+# motionq_test(NAME SRCS ... DEPS ... [LABELS ...]): a GoogleTest binary registered with ctest.
+function(motionq_test name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SRCS})
+  target_compile_options(${name} PRIVATE ${MOTIONQ_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    MOTIONQ_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    MOTIONQ_SHARED_DATA_DIR="${MOTIONQ_SHARED_DATA_DIR}"
+    MOTIONQ_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+    MOTIONQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+# motionq_benchmark(NAME SRCS ... DEPS ...): a Google Benchmark binary (not run by ctest).
+function(motionq_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SRCS})
+  target_compile_options(${name} PRIVATE ${MOTIONQ_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE
+    MOTIONQ_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    MOTIONQ_SHARED_DATA_DIR="${MOTIONQ_SHARED_DATA_DIR}"
+    MOTIONQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()

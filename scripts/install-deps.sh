@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package motionq needs to build, test and run.
+# Idempotent: does nothing when all packages are already present.
+set -euo pipefail
+
+packages=(
+  cmake g++ ninja-build pkg-config
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
+  libeigen3-dev libspdlog-dev libsqlite3-dev zlib1g-dev
+  libgtest-dev libbenchmark-dev libtinyxml2-dev
+  python3-grpcio python3-grpc-tools
+  openssl sqlite3
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
