@@ -1,0 +1,57 @@
+// Exact k-nearest-neighbour search over 8-bin histograms.
+//
+// Histograms are held as one contiguous row-major float array (8 floats per clip) and scanned
+// linearly; the distance loop has no branches so the compiler vectorises it. Results are sorted
+// by (distance, id): equal distances are broken by the smaller id, so results are deterministic.
+//
+// HistogramIndex is not synchronised: concurrent Search calls are safe, Add/Remove need
+// external exclusion against everything else.
+#ifndef MOTIONQ_CORE_KNN_H_
+#define MOTIONQ_CORE_KNN_H_
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "core/histogram_distance.h"
+#include "core/symbol.h"
+
+namespace motionq {
+
+struct Neighbor {
+  std::int64_t id = 0;
+  double distance = 0;
+  friend bool operator==(const Neighbor&, const Neighbor&) = default;
+};
+
+// The k nearest of `ids.size()` histograms stored in `histograms` (ids.size() * 8 floats, row i
+// belongs to ids[i]), skipping `exclude` if given. Fewer than k results when there are fewer
+// candidates; k <= 0 gives none. Precondition: histograms.size() == ids.size() * 8.
+std::vector<Neighbor> NearestHistograms(std::span<const float> histograms,
+                                        std::span<const std::int64_t> ids, const Histogram& query,
+                                        int k, HistogramMetric metric,
+                                        std::optional<std::int64_t> exclude = std::nullopt);
+
+class HistogramIndex {
+ public:
+  // AlreadyExists if `id` is present.
+  absl::Status Add(std::int64_t id, const Histogram& histogram);
+  // NotFound if `id` is absent. Moves the last entry into the hole (O(1) after the lookup).
+  absl::Status Remove(std::int64_t id);
+
+  std::vector<Neighbor> Search(const Histogram& query, int k, HistogramMetric metric,
+                               std::optional<std::int64_t> exclude = std::nullopt) const;
+
+  std::size_t size() const { return ids_.size(); }
+  bool Contains(std::int64_t id) const;
+
+ private:
+  std::vector<float> histograms_;  // size() * 8
+  std::vector<std::int64_t> ids_;
+};
+
+}  // namespace motionq
+
+#endif  // MOTIONQ_CORE_KNN_H_
