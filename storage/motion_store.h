@@ -80,8 +80,8 @@ struct ClipMetadata {
   std::string name;     // required
   std::string subject;  // may be empty
   std::string label;    // category; may be empty
-  Tags tags;
-  double fps = 0;  // > 0
+  Tags tags;            // returned sorted by key
+  double fps = 0;       // > 0
   std::int64_t frame_count = 0;
   std::int64_t skeleton_id = 0;  // must exist
 };
@@ -217,6 +217,10 @@ class MotionStore {
   absl::StatusOr<ActiveIndex> LoadActiveIndex();
 
   absl::StatusOr<StoreStats> GetStats();
+
+  // Runs SQLite's full integrity check (reads the whole file: slow on a large database).
+  // DATA_LOSS with SQLite's first findings when the file is damaged.
+  absl::Status CheckIntegrity();
 
  private:
   class Impl;
