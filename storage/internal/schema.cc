@@ -22,7 +22,7 @@ CREATE TABLE skeletons (
   created_at_unix_ms INTEGER NOT NULL
 ) STRICT;
 CREATE TABLE clips (
-  id INTEGER PRIMARY KEY,
+  id INTEGER PRIMARY KEY AUTOINCREMENT,  -- never reused: a deleted clip's id stays dead
   skeleton_id INTEGER NOT NULL REFERENCES skeletons(id),
   name TEXT NOT NULL,
   subject TEXT NOT NULL,

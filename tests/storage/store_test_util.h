@@ -1,0 +1,57 @@
+// Helpers shared by the storage tests: temporary folders, synthetic clips and raw SQL peeks.
+#ifndef MOTIONQ_TESTS_STORAGE_STORE_TEST_UTIL_H_
+#define MOTIONQ_TESTS_STORAGE_STORE_TEST_UTIL_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "storage/motion_store.h"
+
+namespace motionq::storage::testing {
+
+// A fresh folder under the system temp dir, removed with everything in it on destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+// A clip whose every byte derives from (name, seed), so a reader can rebuild what the writer
+// meant to store and compare.
+struct TestClip {
+  std::string amc;  // AMC-looking text, about `amc_kib` KiB
+  ClipMetadata metadata;
+  FeatureMatrix features;
+  double window_seconds = 0.5;
+  double stride_seconds = 0.125;
+  std::optional<Quantization> quantization;
+
+  NewClip ToNewClip() const;  // views `amc`: keep the TestClip alive while it is used
+};
+
+TestClip MakeTestClip(const std::string& name, std::int64_t skeleton_id, std::uint32_t seed,
+                      int windows = 20, int amc_kib = 8);
+
+// Deterministic runs over `features.rows()` windows and the histogram they imply.
+Quantization MakeQuantization(const FeatureMatrix& features, std::int64_t codebook_version,
+                              std::uint32_t salt);
+
+NewSkeleton MakeSkeleton(const std::string& name);
+
+std::string ReadFileBytes(const std::string& path);
+void WriteFileBytes(const std::string& path, const std::string& bytes);
+
+// Row count of `table` read through a separate raw SQLite connection.
+std::int64_t CountRows(const std::string& db_path, const std::string& table);
+
+}  // namespace motionq::storage::testing
+
+#endif  // MOTIONQ_TESTS_STORAGE_STORE_TEST_UTIL_H_
