@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -50,6 +51,7 @@ class HistogramIndex {
  private:
   std::vector<float> histograms_;  // size() * 8
   std::vector<std::int64_t> ids_;
+  std::unordered_map<std::int64_t, std::size_t> rows_;  // id -> row
 };
 
 }  // namespace motionq

@@ -1,0 +1,235 @@
+#include "core/window_features.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "core/internal/largest_eigenvalue.h"
+#include "core/status.h"
+
+namespace motionq {
+namespace {
+
+using ColMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>;
+
+bool IsCentered(FeatureVariant variant) { return variant != FeatureVariant::kRaw; }
+bool UsesVelocity(FeatureVariant variant) {
+  return variant == FeatureVariant::kCenteredVelocity ||
+         variant == FeatureVariant::kCenteredVelocityUnwrapped;
+}
+
+// The columns of one body part, transformed per the variant, as a frames x d matrix.
+struct PartData {
+  ColMatrix values;
+};
+
+// Removes 360-degree (or 2 pi) jumps so consecutive values differ by at most half a turn.
+void Unwrap(double period, double* column, int frame_count) {
+  double offset = 0;
+  double previous_raw = column[0];
+  for (int t = 1; t < frame_count; ++t) {
+    const double raw = column[t];
+    offset -= period * std::round((raw - previous_raw) / period);
+    previous_raw = raw;
+    column[t] = raw + offset;
+  }
+}
+
+// Backward difference times fps; frame 0 takes frame 1's velocity.
+void ToVelocity(double fps, double* column, int frame_count) {
+  if (frame_count < 2) {
+    column[0] = 0;
+    return;
+  }
+  for (int t = frame_count - 1; t >= 1; --t) column[t] = (column[t] - column[t - 1]) * fps;
+  column[0] = column[1];
+}
+
+absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
+                           FeatureVariant variant, std::array<PartData, kBodyPartCount>& out) {
+  const int frames = motion.frame_count();
+  const int channels = motion.channel_count;
+  std::vector<char> is_translation(channels, 0), is_rotation(channels, 0);
+  for (int c : parts.root_translation_columns) is_translation[c] = 1;
+  for (int c : parts.rotation_columns) is_rotation[c] = 1;
+  const double period = motion.angle_unit == AngleUnit::kDegrees ? 360.0 : 2 * std::numbers::pi;
+  for (int p = 0; p < kBodyPartCount; ++p) {
+    const std::vector<int>& columns = parts.columns[p];
+    ColMatrix& values = out[p].values;
+    values.resize(frames, static_cast<Eigen::Index>(columns.size()));
+    for (size_t j = 0; j < columns.size(); ++j) {
+      const int c = columns[j];
+      double* column = values.col(static_cast<Eigen::Index>(j)).data();
+      const double* source = motion.values.data() + c;
+      for (int t = 0; t < frames; ++t) column[t] = source[static_cast<size_t>(t) * channels];
+      for (int t = 0; t < frames; ++t) {
+        if (!std::isfinite(column[t])) {
+          return absl::InvalidArgumentError(
+              absl::StrCat("motion value at frame ", t + 1, ", channel ", c, " is not finite"));
+        }
+      }
+      if (variant == FeatureVariant::kCenteredVelocityUnwrapped && is_rotation[c]) {
+        Unwrap(period, column, frames);
+      }
+      if (UsesVelocity(variant) && is_translation[c]) ToVelocity(motion.fps, column, frames);
+      if (IsCentered(variant)) {
+        // Centring is shift-invariant; shifting by the first value keeps the running sums small.
+        const double reference = column[0];
+        for (int t = 0; t < frames; ++t) column[t] -= reference;
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+// Running sums of x x^T (lower triangle) and x over the frames seen so far.
+struct RunningSums {
+  ColMatrix gram;
+  Eigen::VectorXd sum;
+};
+
+// Sigma1 / sqrt(n) of every window of one part, from prefix sums: the window [s, e) has
+// Gram = P(e) - P(s). Snapshots P(s) wait in a ring until their window ends.
+void PartFeatures(const ColMatrix& x, const WindowGeometry& geometry, bool centered, int column,
+                  FeatureMatrix& features) {
+  const int d = static_cast<int>(x.cols());
+  const int window_count = geometry.window_count;
+  const int ring_size = geometry.window_frames / geometry.stride_frames + 2;
+  std::vector<RunningSums> ring(ring_size);
+  for (RunningSums& snapshot : ring) {
+    snapshot.gram.setZero(d, d);
+    snapshot.sum.setZero(d);
+  }
+  RunningSums running{ColMatrix::Zero(d, d), Eigen::VectorXd::Zero(d)};
+  ColMatrix window_matrix(d, d);
+  internal::LargestEigenvalueSolver solver(d);
+
+  int position = 0;
+  auto advance_to = [&](int frame) {
+    if (frame > position) {
+      auto block = x.middleRows(position, frame - position);
+      running.gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+      running.sum.noalias() += block.colwise().sum().transpose();
+      position = frame;
+    }
+  };
+  int next_start = 0;
+  for (int k = 0; k < window_count; ++k) {
+    const int end = k * geometry.stride_frames + geometry.window_frames;
+    // Snapshot every window start up to this window's end.
+    while (next_start < window_count && next_start * geometry.stride_frames <= end) {
+      advance_to(next_start * geometry.stride_frames);
+      RunningSums& snapshot = ring[next_start % ring_size];
+      snapshot.gram.triangularView<Eigen::Lower>() = running.gram;
+      snapshot.sum = running.sum;
+      ++next_start;
+    }
+    advance_to(end);
+    const RunningSums& start = ring[k % ring_size];
+    const double n = geometry.window_frames;
+    window_matrix.triangularView<Eigen::Lower>() = (running.gram - start.gram) * (1.0 / n);
+    if (centered) {
+      const Eigen::VectorXd mean = (running.sum - start.sum) * (1.0 / n);
+      window_matrix.selfadjointView<Eigen::Lower>().rankUpdate(mean, -1.0);
+    }
+    features(k, column) = std::sqrt(std::max(0.0, solver.Solve(window_matrix)));
+  }
+}
+
+}  // namespace
+
+std::string_view FeatureVariantName(FeatureVariant variant) {
+  switch (variant) {
+    case FeatureVariant::kRaw:
+      return "raw";
+    case FeatureVariant::kCentered:
+      return "centered";
+    case FeatureVariant::kCenteredVelocity:
+      return "centered-velocity";
+    case FeatureVariant::kCenteredVelocityUnwrapped:
+      return "centered-velocity-unwrapped";
+  }
+  return "unknown";
+}
+
+absl::StatusOr<FeatureVariant> ParseFeatureVariant(std::string_view name) {
+  for (FeatureVariant variant :
+       {FeatureVariant::kRaw, FeatureVariant::kCentered, FeatureVariant::kCenteredVelocity,
+        FeatureVariant::kCenteredVelocityUnwrapped}) {
+    if (name == FeatureVariantName(variant)) return variant;
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown feature variant '", std::string(name),
+                   "' (expected raw, centered, centered-velocity or centered-velocity-unwrapped)"));
+}
+
+absl::Status ValidateFeatureConfig(const FeatureConfig& config) {
+  if (!std::isfinite(config.window_seconds) || config.window_seconds <= 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("window length must be positive seconds, got ", config.window_seconds));
+  }
+  if (!std::isfinite(config.stride_seconds) || config.stride_seconds <= 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("window stride must be positive seconds, got ", config.stride_seconds));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<WindowGeometry> ComputeWindowGeometry(int frame_count, double fps,
+                                                     const FeatureConfig& config) {
+  MOTIONQ_RETURN_IF_ERROR(ValidateFeatureConfig(config));
+  if (!std::isfinite(fps) || fps <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("frame rate must be positive, got ", fps));
+  }
+  if (frame_count < 1) return absl::InvalidArgumentError("motion has no frames");
+  // Frame counts beyond int range are rejected by the caller's frame_count type already; clamp
+  // absurd seconds so the conversion cannot overflow.
+  auto to_frames = [fps](double seconds) {
+    return static_cast<int>(std::clamp(std::round(seconds * fps), 1.0, 1e9));
+  };
+  WindowGeometry geometry;
+  geometry.window_frames = to_frames(config.window_seconds);
+  geometry.stride_frames = to_frames(config.stride_seconds);
+  if (frame_count < geometry.window_frames) {
+    geometry.window_frames = frame_count;
+    geometry.window_count = 1;
+  } else {
+    geometry.window_count = 1 + (frame_count - geometry.window_frames) / geometry.stride_frames;
+  }
+  return geometry;
+}
+
+absl::StatusOr<FeatureMatrix> ExtractFeatures(const Motion& motion, const Skeleton& skeleton,
+                                              const FeatureConfig& config, const BodyPartMap& map) {
+  MOTIONQ_ASSIGN_OR_RETURN(BodyPartChannels parts, ResolveBodyParts(skeleton, map));
+  return ExtractFeatures(motion, parts, config);
+}
+
+absl::StatusOr<FeatureMatrix> ExtractFeatures(const Motion& motion, const BodyPartChannels& parts,
+                                              const FeatureConfig& config) {
+  if (motion.channel_count != parts.channel_count) {
+    return absl::InvalidArgumentError(absl::StrCat("motion has ", motion.channel_count,
+                                                   " channels but the skeleton has ",
+                                                   parts.channel_count));
+  }
+  if (motion.channel_count > 0 && motion.values.size() % motion.channel_count != 0) {
+    return absl::InvalidArgumentError(absl::StrCat("motion holds ", motion.values.size(),
+                                                   " values, not a multiple of its ",
+                                                   motion.channel_count, " channels"));
+  }
+  MOTIONQ_ASSIGN_OR_RETURN(WindowGeometry geometry,
+                           ComputeWindowGeometry(motion.frame_count(), motion.fps, config));
+  std::array<PartData, kBodyPartCount> data;
+  MOTIONQ_RETURN_IF_ERROR(BuildPartData(motion, parts, config.variant, data));
+  FeatureMatrix features(geometry.window_count, 3);
+  for (int p = 0; p < kBodyPartCount; ++p) {
+    PartFeatures(data[p].values, geometry, IsCentered(config.variant), p, features);
+  }
+  return features;
+}
+
+}  // namespace motionq

@@ -1,0 +1,268 @@
+#include "tools/eval_methods.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <random>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "core/kmeans.h"
+#include "core/knn.h"
+#include "core/quantization.h"
+#include "core/status.h"
+
+namespace motionq::tools {
+namespace {
+
+constexpr int kClusters = kSymbolCount;
+
+// Runs body(i) for i in [0, count) over `threads` threads.
+template <typename Body>
+void ParallelFor(size_t count, int threads, const Body& body) {
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < count; i = next++) body(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+}
+
+std::vector<int> NearestByHistogram(const std::vector<Histogram>& histograms,
+                                    const std::vector<int>& truth, HistogramMetric metric) {
+  HistogramIndex index;
+  for (size_t i = 0; i < histograms.size(); ++i) {
+    index.Add(static_cast<std::int64_t>(i), histograms[i]).IgnoreError();
+  }
+  std::vector<int> predicted(histograms.size(), -1);
+  for (size_t i = 0; i < histograms.size(); ++i) {
+    std::vector<Neighbor> nearest =
+        index.Search(histograms[i], 1, metric, static_cast<std::int64_t>(i));
+    if (!nearest.empty()) predicted[i] = truth[nearest[0].id];
+  }
+  return predicted;
+}
+
+Histogram HistogramOfLabels(const std::vector<int>& labels) {
+  Histogram histogram{};
+  for (int label : labels) histogram[label] += 1.0 / static_cast<double>(labels.size());
+  return histogram;
+}
+
+// Per-column z-scoring fitted on the training rows.
+struct ZScore {
+  Eigen::RowVectorXd mean, scale;
+  RowMatrixXd Apply(const RowMatrixXd& x) const {
+    return (x.rowwise() - mean).array().rowwise() / scale.array();
+  }
+};
+
+ZScore FitZScore(const RowMatrixXd& x) {
+  ZScore z;
+  z.mean = x.colwise().mean();
+  z.scale = ((x.rowwise() - z.mean).array().square().colwise().sum() / double(x.rows())).sqrt();
+  for (Eigen::Index d = 0; d < z.scale.size(); ++d) {
+    if (!(z.scale[d] > 0)) z.scale[d] = 1;
+  }
+  return z;
+}
+
+RowMatrixXd Stack(const std::vector<LoadedClip>& clips) {
+  Eigen::Index rows = 0;
+  for (const LoadedClip& clip : clips) rows += clip.features.rows();
+  RowMatrixXd x(rows, 3);
+  rows = 0;
+  for (const LoadedClip& clip : clips) {
+    x.middleRows(rows, clip.features.rows()) = clip.features;
+    rows += clip.features.rows();
+  }
+  return x;
+}
+
+std::vector<int> Assign(const RowMatrixXd& centres, const RowMatrixXd& points) {
+  std::vector<int> labels(points.rows());
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    labels[i] = NearestCentre(centres, points.row(i));
+  return labels;
+}
+
+absl::StatusOr<std::vector<int>> Sgmmem(const std::vector<LoadedClip>& eval,
+                                        const std::vector<int>& truth,
+                                        const std::vector<LoadedClip>& train,
+                                        const EvalSettings& settings, std::uint64_t seed) {
+  std::vector<FeatureMatrix> features;
+  for (const LoadedClip& clip : train) features.push_back(clip.features);
+  TrainingOptions options = settings.training;
+  options.seed = seed;
+  MOTIONQ_ASSIGN_OR_RETURN(Codebook codebook, Codebook::Train(features, options));
+  RetrievalIndex index;
+  std::vector<RetrievalItem> items(eval.size());
+  for (size_t i = 0; i < eval.size(); ++i) {
+    QuantizedClip q = QuantizeFeatures(codebook, eval[i].features);
+    items[i] = {q.histogram, codebook.Normalise(eval[i].features), std::move(q.symbols)};
+    MOTIONQ_RETURN_IF_ERROR(index.Add(static_cast<std::int64_t>(i), items[i]));
+  }
+  std::vector<int> predicted(eval.size(), -1);
+  ParallelFor(eval.size(), settings.threads, [&](size_t i) {
+    std::vector<Neighbor> nearest =
+        index.Search(items[i], 1, settings.retrieval, static_cast<std::int64_t>(i));
+    if (!nearest.empty()) predicted[i] = truth[nearest[0].id];
+  });
+  return predicted;
+}
+
+absl::StatusOr<std::vector<int>> KMeans62(const std::vector<LoadedClip>& eval,
+                                          const std::vector<int>& truth,
+                                          const std::vector<LoadedClip>& train,
+                                          const EvalSettings& settings, std::uint64_t seed) {
+  // Every 4th training frame is plenty to place 8 centres and keeps the fit to about a second.
+  constexpr int kFrameStep = 4;
+  const int channels = train.front().motion.channel_count;
+  Eigen::Index rows = 0;
+  for (const LoadedClip& clip : train) {
+    if (clip.motion.channel_count != channels) {
+      return absl::InvalidArgumentError("kmeans62 needs one channel layout for all clips");
+    }
+    rows += (clip.motion.frame_count() + kFrameStep - 1) / kFrameStep;
+  }
+  RowMatrixXd x(rows, channels);
+  rows = 0;
+  for (const LoadedClip& clip : train) {
+    const auto frames = clip.motion.frames();
+    for (Eigen::Index f = 0; f < frames.rows(); f += kFrameStep) x.row(rows++) = frames.row(f);
+  }
+  const ZScore z = FitZScore(x);
+  std::mt19937_64 rng(seed);
+  const KMeansResult clusters = KMeans(z.Apply(x), kClusters, rng, 50);
+  std::vector<Histogram> histograms(eval.size());
+  for (size_t i = 0; i < eval.size(); ++i) {
+    if (eval[i].motion.channel_count != channels) {
+      return absl::InvalidArgumentError("kmeans62 needs one channel layout for all clips");
+    }
+    histograms[i] = HistogramOfLabels(Assign(clusters.centres, z.Apply(eval[i].motion.frames())));
+  }
+  return NearestByHistogram(histograms, truth, settings.retrieval.metric);
+}
+
+absl::StatusOr<std::vector<int>> KMeans3(const std::vector<LoadedClip>& eval,
+                                         const std::vector<int>& truth,
+                                         const std::vector<LoadedClip>& train,
+                                         const EvalSettings& settings, std::uint64_t seed) {
+  const RowMatrixXd x = Stack(train);
+  const ZScore z = FitZScore(x);
+  std::mt19937_64 rng(seed);
+  const KMeansResult clusters = KMeans(z.Apply(x), kClusters, rng, 100);
+  std::vector<Histogram> histograms(eval.size());
+  for (size_t i = 0; i < eval.size(); ++i) {
+    histograms[i] =
+        HistogramOfLabels(Assign(clusters.centres, z.Apply(RowMatrixXd(eval[i].features))));
+  }
+  return NearestByHistogram(histograms, truth, settings.retrieval.metric);
+}
+
+// LVQ1 (Kohonen et al.): 8 prototypes started by k-means, each labelled with the majority
+// category of its windows; a window pulls its nearest prototype closer when the labels agree
+// and pushes it away otherwise. Windows are then quantized to their nearest prototype.
+absl::StatusOr<std::vector<int>> Lvq(const std::vector<LoadedClip>& eval,
+                                     const std::vector<int>& truth,
+                                     const std::vector<LoadedClip>& train,
+                                     const std::vector<int>& train_truth,
+                                     const EvalSettings& settings, std::uint64_t seed) {
+  constexpr int kEpochs = 10;
+  constexpr double kInitialRate = 0.05;
+  std::vector<int> window_label;
+  for (size_t c = 0; c < train.size(); ++c) {
+    if (train_truth[c] < 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("lvq needs a category for training clip ", train[c].listing.clip));
+    }
+    window_label.insert(window_label.end(), train[c].features.rows(), train_truth[c]);
+  }
+  const RowMatrixXd raw = Stack(train);
+  const ZScore z = FitZScore(raw);
+  const RowMatrixXd x = z.Apply(raw);
+  std::mt19937_64 rng(seed);
+  KMeansResult clusters = KMeans(x, kClusters, rng, 100);
+  RowMatrixXd& prototypes = clusters.centres;
+  std::vector<int> prototype_label(kClusters, 0);
+  for (int k = 0; k < kClusters; ++k) {
+    std::map<int, int> votes;
+    for (size_t i = 0; i < window_label.size(); ++i) {
+      if (clusters.labels[i] == k) ++votes[window_label[i]];
+    }
+    int best = -1;
+    for (const auto& [label, count] : votes) {
+      if (best < 0 || count > votes[best]) best = label;
+    }
+    prototype_label[k] = std::max(best, 0);
+  }
+  std::vector<size_t> order(x.rows());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const double steps = static_cast<double>(kEpochs) * static_cast<double>(order.size());
+  double step = 0;
+  for (int epoch = 0; epoch < kEpochs; ++epoch) {
+    std::shuffle(order.begin(), order.end(), rng);
+    for (size_t i : order) {
+      const double rate = kInitialRate * (1.0 - step++ / steps);
+      const int k = NearestCentre(prototypes, x.row(i));
+      const double sign = prototype_label[k] == window_label[i] ? 1.0 : -1.0;
+      prototypes.row(k) += sign * rate * (x.row(i) - prototypes.row(k));
+    }
+  }
+  std::vector<Histogram> histograms(eval.size());
+  for (size_t i = 0; i < eval.size(); ++i) {
+    histograms[i] = HistogramOfLabels(Assign(prototypes, z.Apply(RowMatrixXd(eval[i].features))));
+  }
+  return NearestByHistogram(histograms, truth, settings.retrieval.metric);
+}
+
+}  // namespace
+
+absl::StatusOr<Method> ParseMethod(std::string_view name) {
+  for (Method method : {Method::kSgmmem, Method::kKMeans62, Method::kKMeans3, Method::kLvq}) {
+    if (name == MethodName(method)) return method;
+  }
+  return absl::InvalidArgumentError(absl::StrCat("unknown method '", std::string(name),
+                                                 "' (expected sgmmem, kmeans62, kmeans3 or lvq)"));
+}
+
+std::string_view MethodName(Method method) {
+  switch (method) {
+    case Method::kSgmmem:
+      return "sgmmem";
+    case Method::kKMeans62:
+      return "kmeans62";
+    case Method::kKMeans3:
+      return "kmeans3";
+    case Method::kLvq:
+      return "lvq";
+  }
+  return "unknown";
+}
+
+absl::StatusOr<std::vector<int>> LeaveOneOutPredictions(const std::vector<LoadedClip>& eval,
+                                                        const std::vector<int>& truth,
+                                                        const std::vector<LoadedClip>& train,
+                                                        const std::vector<int>& train_truth,
+                                                        const EvalSettings& settings,
+                                                        std::uint64_t seed) {
+  if (eval.size() < 2 || train.empty()) {
+    return absl::InvalidArgumentError("leave-one-out needs at least 2 clips and a training set");
+  }
+  switch (settings.method) {
+    case Method::kSgmmem:
+      return Sgmmem(eval, truth, train, settings, seed);
+    case Method::kKMeans62:
+      return KMeans62(eval, truth, train, settings, seed);
+    case Method::kKMeans3:
+      return KMeans3(eval, truth, train, settings, seed);
+    case Method::kLvq:
+      return Lvq(eval, truth, train, train_truth, settings, seed);
+  }
+  return absl::InvalidArgumentError("unknown method");
+}
+
+}  // namespace motionq::tools
