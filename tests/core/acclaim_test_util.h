@@ -1,0 +1,91 @@
+// Helpers shared by the ASF/AMC reader and writer tests: test data paths, file contents, an
+// independent frame count, and a matcher for "<source>:<line>: ..." errors.
+#ifndef MOTIONQ_TESTS_CORE_ACCLAIM_TEST_UTIL_H_
+#define MOTIONQ_TESTS_CORE_ACCLAIM_TEST_UTIL_H_
+
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "absl/status/status.h"
+
+namespace motionq::testing {
+
+// A shipped clip in tests/data and the skeleton that reads it.
+struct ShippedClip {
+  std::string amc;
+  std::string asf;
+};
+
+inline const std::vector<ShippedClip>& ShippedClips() {
+  static const std::vector<ShippedClip> clips = {
+      {"07_01.amc", "07.asf"},   {"09_01.amc", "09.asf"},  {"16_35.amc", "16.asf"},
+      {"131_07.amc", "131.asf"}, {"141_01.amc", "07.asf"},
+  };
+  return clips;
+}
+
+inline std::string TestDataPath(std::string_view name) {
+  return std::string(MOTIONQ_TEST_DATA_DIR) + "/" + std::string(name);
+}
+
+inline std::string ReadFileOrDie(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << "cannot open " << path;
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Frames in an AMC text counted without the reader: lines that hold only an integer.
+inline int CountBareIntegerLines(std::string_view text) {
+  int count = 0;
+  std::istringstream lines{std::string(text)};
+  for (std::string line; std::getline(lines, line);) {
+    std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    std::size_t last = line.find_last_not_of(" \t\r");
+    bool digits = true;
+    for (std::size_t i = first; i <= last; ++i) digits &= line[i] >= '0' && line[i] <= '9';
+    count += digits;
+  }
+  return count;
+}
+
+// `text` with its one occurrence of `from` replaced by `to`.
+inline std::string ReplaceOnce(std::string text, std::string_view from, std::string_view to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' not in the text";
+  if (at == std::string::npos) return text;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << "'" << from << "' is not unique";
+  return text.replace(at, from.size(), to);
+}
+
+// 1-based number of the line on which `needle` first occurs in `text` (0 if it does not).
+inline int LineOf(std::string_view text, std::string_view needle) {
+  const std::size_t at = text.find(needle);
+  if (at == std::string_view::npos) return 0;
+  int line = 1;
+  for (std::size_t i = 0; i < at; ++i) line += text[i] == '\n';
+  return line;
+}
+
+// Expects `status` to have `code` and a message starting "<source>:<line>: " and containing
+// `fragment`.
+inline void ExpectErrorAt(const absl::Status& status, absl::StatusCode code,
+                          std::string_view source, int line, std::string_view fragment) {
+  EXPECT_EQ(status.code(), code) << status;
+  const std::string message(status.message());
+  const std::string prefix = std::string(source) + ":" + std::to_string(line) + ": ";
+  EXPECT_EQ(message.rfind(prefix, 0), 0u) << "expected prefix '" << prefix << "' in: " << message;
+  EXPECT_NE(message.find(fragment), std::string::npos)
+      << "expected '" << fragment << "' in: " << message;
+}
+
+}  // namespace motionq::testing
+
+#endif  // MOTIONQ_TESTS_CORE_ACCLAIM_TEST_UTIL_H_
