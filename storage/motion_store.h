@@ -52,8 +52,9 @@ struct StoreOptions {
   // Keep the uploaded AMC bytes (zlib-compressed). When false only their hash is kept and
   // GetRawAmc answers NOT_FOUND.
   bool retain_raw_amc = true;
-  // zlib level for the raw AMC bytes: 1 (fastest) .. 9 (smallest).
-  int zlib_level = 6;
+  // zlib level for the raw AMC bytes: 1 (fastest) .. 9 (smallest). On CMU AMC text level 1
+  // compresses 2.5x, level 6 2.9x at about 6x the CPU time (see the storage benchmark).
+  int zlib_level = 1;
   // How long a call waits for a lock held by another connection before UNAVAILABLE.
   int busy_timeout_ms = 5000;
 };
