@@ -12,6 +12,7 @@ namespace motionq {
 namespace {
 
 using ::motionq::testing::ExpectErrorAt;
+using ::motionq::testing::kTinyAsf;
 using ::motionq::testing::LineOf;
 using ::motionq::testing::ReadFileOrDie;
 using ::motionq::testing::ReplaceOnce;
@@ -20,58 +21,6 @@ using ::testing::ElementsAre;
 using ::testing::Pair;
 
 constexpr char kSource[] = "tiny.asf";
-
-// Root plus three bones; 6 + 3 + 1 = 10 channels.
-constexpr char kTinyAsf[] = R"(# a small skeleton
-:version 1.10
-:name TINY
-:units
-  mass 1.0
-  length 0.45
-  angle deg
-:documentation
-   first line of notes
-   second line
-:root
-   order TX TY TZ RX RY RZ
-   axis XYZ
-   position 0 0 0
-   orientation 0 0 0
-:bonedata
-  begin
-     id 1
-     name lhipjoint
-     direction 0.6 -0.6 0.3
-     length 2.6
-     axis 0 0 0  XYZ
-  end
-  begin
-     id 2
-     name lfemur
-     direction 0.34 -0.94 0
-     length 6.9
-     axis 0 0 20  XYZ
-    dof rx ry rz
-    limits (-160.0 20.0)
-           (-70.0 70.0)
-           (-60.0 70.0)
-  end
-  begin
-     id 3
-     name ltibia
-     direction 0.34 -0.94 0
-     length 7.4
-     axis 0 0 20 XYZ
-    dof rx
-    limits (-10.0 170.0)
-  end
-:hierarchy
-  begin
-    root lhipjoint
-    lhipjoint lfemur
-    lfemur ltibia
-  end
-)";
 
 AsfReaderOptions Options() {
   AsfReaderOptions options;
