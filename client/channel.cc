@@ -1,0 +1,31 @@
+#include "client/channel.h"
+
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+#include <grpcpp/support/channel_arguments.h>
+
+#include <cstdlib>
+
+#include "absl/status/status.h"
+
+namespace motionq::client {
+
+absl::StatusOr<std::shared_ptr<grpc::Channel>> CreateChannel(const ChannelOptions& options) {
+  if (options.target.empty()) {
+    return absl::InvalidArgumentError("server address is empty; expected HOST:PORT");
+  }
+  grpc::ChannelArguments args;
+  // Uploads carry whole AMC files in chunks, but responses (a clip's symbol runs, a page of
+  // clips with histograms) can exceed the 4 MiB default for long clips.
+  args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
+  return grpc::CreateCustomChannel(options.target, grpc::InsecureChannelCredentials(), args);
+}
+
+std::string ResolveServerAddress(absl::string_view flag_value) {
+  if (!flag_value.empty()) return std::string(flag_value);
+  const char* env = std::getenv("MOTIONQ_SERVER");
+  if (env != nullptr && *env != '\0') return env;
+  return std::string(kDefaultServerAddress);
+}
+
+}  // namespace motionq::client

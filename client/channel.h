@@ -1,0 +1,36 @@
+// The one place where the client turns a server address (and, later, credentials) into a
+// gRPC channel, so that TLS or token options are added here and nowhere else.
+//
+// Thread-safe: the returned channel may be shared by any number of threads and stubs.
+#ifndef MOTIONQ_CLIENT_CHANNEL_H_
+#define MOTIONQ_CLIENT_CHANNEL_H_
+
+#include <grpcpp/channel.h>
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+
+namespace motionq::client {
+
+// Address used when neither a --server flag nor MOTIONQ_SERVER is given.
+inline constexpr absl::string_view kDefaultServerAddress = "127.0.0.1:50051";
+
+struct ChannelOptions {
+  // "host:port" (any gRPC target string, e.g. "dns:///motionq.example:50051").
+  std::string target = std::string(kDefaultServerAddress);
+};
+
+// Creates a channel without connecting: connection errors surface on the first call.
+// INVALID_ARGUMENT for an empty target.
+absl::StatusOr<std::shared_ptr<grpc::Channel>> CreateChannel(const ChannelOptions& options);
+
+// The server address to use: `flag_value` if non-empty, else $MOTIONQ_SERVER if set and
+// non-empty, else kDefaultServerAddress.
+std::string ResolveServerAddress(absl::string_view flag_value);
+
+}  // namespace motionq::client
+
+#endif  // MOTIONQ_CLIENT_CHANNEL_H_

@@ -1,0 +1,187 @@
+// train, stats and health.
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "client/cli/command.h"
+#include "client/cli/exit_code.h"
+#include "client/cli/proto_text.h"
+#include "client/json_writer.h"
+#include "motionq/v1/codebook.pb.h"
+
+namespace motionq::cli {
+namespace {
+
+using HealthStatus = grpc::health::v1::HealthCheckResponse;
+
+int RejectPositionals(CommandContext& context, const ParsedArgs& args) {
+  return UsageError(context, absl::StrCat("unexpected argument \"", args.positionals()[0], "\""));
+}
+
+int RunTrain(CommandContext& context, const ParsedArgs& args) {
+  if (!args.positionals().empty()) return RejectPositionals(context, args);
+  const absl::StatusOr<int64_t> seed = args.GetInt("seed", 0, 0, INT64_MAX);
+  const absl::StatusOr<int64_t> restarts = args.GetInt("restarts", 0, 0, 1000);
+  const absl::StatusOr<int64_t> iterations = args.GetInt("max-iterations", 0, 0, 1000000);
+  absl::StatusOr<v1::ClipFilter> filter = ParseFilter(args);
+  for (const absl::Status& status :
+       {seed.status(), restarts.status(), iterations.status(), filter.status()}) {
+    if (!status.ok()) return UsageError(context, status.message());
+  }
+  v1::TrainCodebookRequest request;
+  *request.mutable_filter() = *filter;
+  request.set_seed(static_cast<uint64_t>(*seed));
+  request.set_restarts(static_cast<uint32_t>(*restarts));
+  request.set_max_iterations(static_cast<uint32_t>(*iterations));
+  absl::StatusOr<v1::TrainCodebookResponse> response = context.client.TrainCodebook(request);
+  if (!response.ok()) return ReportError(context, "train", response.status());
+  if (context.json) {
+    client::JsonWriter json;
+    json.BeginObject()
+        .Key("codebook_version")
+        .Int(response->codebook_version())
+        .Key("training_clips")
+        .Uint(response->training_clip_count())
+        .Key("training_windows")
+        .Uint(response->training_window_count())
+        .Key("requantized_clips")
+        .Uint(response->requantized_clip_count())
+        .Key("log_likelihood")
+        .Double(response->log_likelihood())
+        .EndObject();
+    context.out << json.text() << "\n";
+    return kExitOk;
+  }
+  context.out << absl::StrFormat(
+      "codebook version   %d (now active)\ntraining clips     %d\ntraining windows   %d\n"
+      "re-quantized clips %d\nlog-likelihood     %.6g\n",
+      response->codebook_version(), response->training_clip_count(),
+      response->training_window_count(), response->requantized_clip_count(),
+      response->log_likelihood());
+  return kExitOk;
+}
+
+absl::string_view VariantName(v1::FeatureVariant variant) {
+  switch (variant) {
+    case v1::FEATURE_VARIANT_RAW:
+      return "raw";
+    case v1::FEATURE_VARIANT_CENTERED:
+      return "centered";
+    case v1::FEATURE_VARIANT_CENTERED_VELOCITY:
+      return "centered-velocity";
+    case v1::FEATURE_VARIANT_CENTERED_VELOCITY_UNWRAPPED:
+      return "centered-velocity-unwrapped";
+    default:
+      return "unspecified";
+  }
+}
+
+int RunStats(CommandContext& context, const ParsedArgs& args) {
+  if (!args.positionals().empty()) return RejectPositionals(context, args);
+  absl::StatusOr<v1::GetStatsResponse> stats = context.client.GetStats();
+  if (!stats.ok()) return ReportError(context, "stats", stats.status());
+  const v1::FeatureConfig& features = stats->active_codebook().features();
+  const v1::TrainingSummary& training = stats->active_codebook().training();
+  if (context.json) {
+    client::JsonWriter json;
+    json.BeginObject()
+        .Key("clips")
+        .Uint(stats->clip_count())
+        .Key("frames")
+        .Uint(stats->frame_count())
+        .Key("skeletons")
+        .Uint(stats->skeleton_count())
+        .Key("active_codebook_version")
+        .Int(stats->active_codebook_version())
+        .Key("codebooks")
+        .Uint(stats->codebook_count())
+        .Key("database_bytes")
+        .Uint(stats->database_bytes())
+        .Key("codebook")
+        .BeginObject()
+        .Key("window_seconds")
+        .Double(features.window_seconds())
+        .Key("stride_seconds")
+        .Double(features.stride_seconds())
+        .Key("feature_variant")
+        .String(VariantName(features.variant()))
+        .Key("training_clips")
+        .Uint(training.clip_count())
+        .Key("training_windows")
+        .Uint(training.window_count())
+        .EndObject()
+        .EndObject();
+    context.out << json.text() << "\n";
+    return kExitOk;
+  }
+  context.out << absl::StrFormat(
+      "clips            %d\nframes           %d\nskeletons        %d\n"
+      "active codebook  version %d of %d stored\n"
+      "  windows        %g s every %g s, %s features\n"
+      "  trained on     %d clips, %d windows\n"
+      "database size    %s\n",
+      stats->clip_count(), stats->frame_count(), stats->skeleton_count(),
+      stats->active_codebook_version(), stats->codebook_count(), features.window_seconds(),
+      features.stride_seconds(), VariantName(features.variant()), training.clip_count(),
+      training.window_count(), ByteSizeText(stats->database_bytes()));
+  return kExitOk;
+}
+
+int RunHealth(CommandContext& context, const ParsedArgs& args) {
+  if (!args.positionals().empty()) return RejectPositionals(context, args);
+  absl::StatusOr<HealthStatus::ServingStatus> status =
+      context.client.CheckHealth(args.Get("service"));
+  if (!status.ok()) return ReportError(context, "health", status.status());
+  const std::string& name = HealthStatus::ServingStatus_Name(*status);
+  if (context.json) {
+    client::JsonWriter json;
+    json.BeginObject().Key("status").String(name).EndObject();
+    context.out << json.text() << "\n";
+  } else {
+    context.out << name << "\n";
+  }
+  return *status == HealthStatus::SERVING ? kExitOk : kExitPartialFailure;
+}
+
+}  // namespace
+
+Command TrainCommand() {
+  return {.name = "train",
+          .brief = "fit a new codebook on the stored clips and switch to it",
+          .usage = "train [--label L] [--subject S] [--tag K=V] [--seed N] [options]",
+          .summary =
+              "Fits a new codebook on the stored clips' features (all clips, or those "
+              "matching the filter), re-quantizes every clip and makes it active.",
+          .flags = {{"label", '\0', "LABEL", "train only on clips with this label"},
+                    {"subject", '\0', "SUBJECT", "train only on clips of this subject"},
+                    {"tag", '\0', "KEY=VALUE", "train only on clips with this tag",
+                     /*repeated=*/true},
+                    {"seed", '\0', "N", "random seed of the k-means start (default: server's)"},
+                    {"restarts", '\0', "N", "EM restarts (default: server's)"},
+                    {"max-iterations", '\0', "N", "EM iteration cap (default: server's)"}},
+          .default_deadline = absl::Minutes(10),
+          .run = RunTrain};
+}
+
+Command StatsCommand() {
+  return {.name = "stats",
+          .brief = "show database size and the active codebook",
+          .usage = "stats",
+          .summary = "Shows the database's size and its active codebook.",
+          .flags = {},
+          .run = RunStats};
+}
+
+Command HealthCommand() {
+  return {.name = "health",
+          .brief = "check that the server is serving (exit 0 when SERVING)",
+          .usage = "health [--service NAME]",
+          .summary =
+              "Asks the server's standard gRPC health service. Prints SERVING and exits "
+              "0 when it is serving, exits 1 when it answers otherwise.",
+          .flags = {{"service", '\0', "NAME", "ask about one service (default: the server)"}},
+          .default_deadline = absl::Seconds(5),
+          .run = RunHealth};
+}
+
+}  // namespace motionq::cli

@@ -1,0 +1,76 @@
+// What every motionq CLI command shares: its description (name, usage, flags) and the context
+// it runs in (client, output streams, output mode). Commands print text or, with --json, one
+// JSON object on `out`; diagnostics go to `err`. A command returns its exit code (exit_code.h)
+// and reports failures itself through ReportError. Not thread-safe.
+#ifndef MOTIONQ_CLIENT_CLI_COMMAND_H_
+#define MOTIONQ_CLIENT_CLI_COMMAND_H_
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+#include "client/cli/flags.h"
+#include "client/motionq_client.h"
+#include "motionq/v1/common.pb.h"
+
+namespace motionq::cli {
+
+struct CommandContext {
+  client::Client& client;
+  std::string server_address;
+  std::ostream& out;
+  std::ostream& err;
+  bool json = false;
+  // Whether `out` is a terminal (progress bars redraw in place only there).
+  bool interactive = false;
+  // The command being run, for its usage line in error messages.
+  const struct Command* command = nullptr;
+};
+
+struct Command {
+  std::string name;
+  std::string usage;    // after "motionq ", e.g. "get ID"
+  std::string brief;    // one line for the command list
+  std::string summary;  // one paragraph for the command's --help
+  std::vector<FlagSpec> flags;
+  // Deadline when --deadline is not given.
+  absl::Duration default_deadline = absl::Seconds(30);
+  // Returns the exit code.
+  int (*run)(CommandContext& context, const ParsedArgs& args);
+};
+
+// Prints `message` and the command's usage line on `err`; returns kExitUsage.
+int UsageError(CommandContext& context, absl::string_view message);
+
+// Prints "motionq: <what>: <CODE>: <message>" on `err` (with a hint for an unreachable server)
+// and, with --json, {"error": {"code", "message"}} on `out`; returns ExitCodeFor(status).
+int ReportError(CommandContext& context, absl::string_view what, const absl::Status& status);
+
+// The repeatable --tag KEY=VALUE flag as Tag messages; INVALID_ARGUMENT for a malformed one.
+absl::StatusOr<std::vector<v1::Tag>> ParseTags(const ParsedArgs& args);
+// --label, --subject and --tag as a filter.
+absl::StatusOr<v1::ClipFilter> ParseFilter(const ParsedArgs& args);
+// Reads a whole (small) text file such as an ASF skeleton; errno-based status with the path.
+absl::StatusOr<std::string> ReadTextFile(const std::string& path);
+// Writes `text` to `path` (replacing it); errno-based status with the path.
+absl::Status WriteTextFile(const std::string& path, absl::string_view text);
+
+// The commands, grouped by file.
+Command UploadCommand();
+Command UploadDirCommand();
+Command GetCommand();
+Command ListCommand();
+Command DeleteCommand();
+Command SearchCommand();
+Command TrainCommand();
+Command StatsCommand();
+Command HealthCommand();
+Command PlotCommand();
+
+}  // namespace motionq::cli
+
+#endif  // MOTIONQ_CLIENT_CLI_COMMAND_H_

@@ -1,0 +1,49 @@
+// Text and JSON renderings of the service messages, shared by the CLI commands so that every
+// command prints a clip, a histogram or a symbol sequence the same way. Pure functions;
+// thread-safe.
+#ifndef MOTIONQ_CLIENT_CLI_PROTO_TEXT_H_
+#define MOTIONQ_CLIENT_CLI_PROTO_TEXT_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "client/json_writer.h"
+#include "client/svg_plot.h"
+#include "google/protobuf/repeated_field.h"
+#include "motionq/v1/common.pb.h"
+
+namespace motionq::cli {
+
+using SymbolRuns = google::protobuf::RepeatedPtrField<v1::SymbolRun>;
+
+// "L(3) TAL(5) AL(2)"; "(none)" when empty.
+std::string RunLengthText(const SymbolRuns& runs);
+// "null 4.2%  T 0.0%  A 12.5%  ..."
+std::string HistogramText(const v1::Histogram& histogram);
+// The 8 bins (missing ones are 0).
+client::HistogramBins HistogramBinsOf(const v1::Histogram& histogram);
+// "2.63 s"
+std::string DurationText(uint32_t frame_count, double fps);
+// "1.5 MiB (1572864 bytes)"
+std::string ByteSizeText(uint64_t bytes);
+
+// {"null": 0.04, "T": 0, ...}
+void WriteHistogramJson(client::JsonWriter& json, const v1::Histogram& histogram);
+// [{"symbol": "L", "length": 3}, ...]
+void WriteSymbolsJson(client::JsonWriter& json, const SymbolRuns& runs);
+// {"id", "name", "label", "subject", "tags": {k: v}, "fps", "frames", "duration_seconds",
+//  "windows", "skeleton_id", "created_at", "codebook_version", "histogram"} -- the object's
+// members only, so that callers can add their own.
+void WriteClipMembersJson(client::JsonWriter& json, const v1::ClipSummary& clip);
+
+// "chi2", "l1", "l2", "intersection"; and back (INVALID_ARGUMENT for another name).
+absl::string_view MetricName(v1::Metric metric);
+absl::StatusOr<v1::Metric> ParseMetric(absl::string_view name);
+// "none", "dtw-features", "dtw-symbols"; and back.
+absl::string_view RerankName(v1::Rerank rerank);
+absl::StatusOr<v1::Rerank> ParseRerank(absl::string_view name);
+
+}  // namespace motionq::cli
+
+#endif  // MOTIONQ_CLIENT_CLI_PROTO_TEXT_H_

@@ -1,0 +1,185 @@
+// search: nearest stored clips to a stored clip (--id) or to an example clip (--asf/--amc).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "client/cli/command.h"
+#include "client/cli/exit_code.h"
+#include "client/cli/proto_text.h"
+#include "client/json_writer.h"
+#include "client/svg_plot.h"
+#include "client/table_printer.h"
+
+namespace motionq::cli {
+namespace {
+
+std::string DistanceText(double distance) { return absl::StrFormat("%.6f", distance); }
+
+void PrintJson(CommandContext& context, const v1::SearchResponse& response,
+               const std::string& query_name, int64_t query_id, const std::string& svg_path) {
+  client::JsonWriter json;
+  json.BeginObject().Key("query").BeginObject();
+  if (query_id > 0) json.Key("id").Int(query_id);
+  json.Key("name").String(query_name).Key("histogram");
+  WriteHistogramJson(json, response.query_histogram());
+  json.Key("symbols");
+  WriteSymbolsJson(json, response.query_symbols());
+  json.EndObject()
+      .Key("metric")
+      .String(MetricName(response.metric()))
+      .Key("rerank")
+      .String(RerankName(response.rerank()))
+      .Key("codebook_version")
+      .Int(response.codebook_version())
+      .Key("hits")
+      .BeginArray();
+  int rank = 0;
+  for (const v1::SearchHit& hit : response.hits()) {
+    json.BeginObject()
+        .Key("rank")
+        .Int(++rank)
+        .Key("id")
+        .Int(hit.clip_id())
+        .Key("name")
+        .String(hit.name())
+        .Key("label")
+        .String(hit.label())
+        .Key("distance")
+        .Double(hit.distance())
+        .Key("histogram_distance")
+        .Double(hit.histogram_distance())
+        .Key("histogram");
+    WriteHistogramJson(json, hit.histogram());
+    json.EndObject();
+  }
+  json.EndArray();
+  if (!svg_path.empty()) json.Key("svg").String(svg_path);
+  json.EndObject();
+  context.out << json.text() << "\n";
+}
+
+absl::Status WriteSvg(const v1::SearchResponse& response, const std::string& query_name,
+                      const std::string& path) {
+  client::HistogramPanel query{
+      .title = absl::StrCat("query ", query_name),
+      .subtitle = absl::StrCat(MetricName(response.metric()), ", ", response.hits_size(), " hits"),
+      .bins = HistogramBinsOf(response.query_histogram())};
+  std::vector<client::HistogramPanel> hits;
+  int rank = 0;
+  for (const v1::SearchHit& hit : response.hits()) {
+    hits.push_back(
+        {.title = absl::StrFormat("#%d %s", ++rank, hit.name()),
+         .subtitle = absl::StrFormat("id %d  %s  d=%.4f", hit.clip_id(),
+                                     hit.label().empty() ? "-" : hit.label(), hit.distance()),
+         .bins = HistogramBinsOf(hit.histogram())});
+  }
+  return WriteTextFile(path, client::RenderSearchSvg(query, hits));
+}
+
+int RunSearch(CommandContext& context, const ParsedArgs& args) {
+  if (!args.positionals().empty()) {
+    return UsageError(context, absl::StrCat("unexpected argument \"", args.positionals()[0], "\""));
+  }
+  const bool by_id = args.Has("id");
+  const bool by_example = args.Has("asf") || args.Has("amc");
+  if (by_id == by_example) {
+    return UsageError(context, "give either --id ID or both --asf and --amc");
+  }
+  if (by_example && !(args.Has("asf") && args.Has("amc"))) {
+    return UsageError(context, "--asf and --amc go together");
+  }
+  const absl::StatusOr<int64_t> id = args.GetInt("id", 0, 1, INT64_MAX);
+  const absl::StatusOr<int64_t> top_k = args.GetInt("top-k", 5, 1, 1000);
+  const absl::StatusOr<int64_t> candidates = args.GetInt("candidates", 0, 0, 100000);
+  const absl::StatusOr<double> fps = args.GetDouble("fps", 120, 1, 10000);
+  absl::StatusOr<v1::Metric> metric = ParseMetric(args.Get("metric", "chi2"));
+  absl::StatusOr<v1::Rerank> rerank = ParseRerank(args.Get("rerank", "none"));
+  absl::StatusOr<v1::ClipFilter> filter = ParseFilter(args);
+  for (const absl::Status& status : {id.status(), top_k.status(), candidates.status(), fps.status(),
+                                     metric.status(), rerank.status(), filter.status()}) {
+    if (!status.ok()) return UsageError(context, status.message());
+  }
+  v1::SearchOptions options;
+  options.set_top_k(static_cast<uint32_t>(*top_k));
+  options.set_metric(*metric);
+  options.set_rerank(*rerank);
+  options.set_rerank_candidates(static_cast<uint32_t>(*candidates));
+  *options.mutable_filter() = *filter;
+  options.set_include_self(args.Has("include-self"));
+
+  absl::StatusOr<v1::SearchResponse> response;
+  std::string query_name;
+  if (by_id) {
+    query_name = absl::StrCat("clip ", *id);
+    v1::SearchByIdRequest request;
+    request.set_clip_id(*id);
+    *request.mutable_options() = options;
+    response = context.client.SearchById(request);
+  } else {
+    const std::string amc_path = args.Get("amc");
+    query_name = std::filesystem::path(amc_path).filename().string();
+    absl::StatusOr<std::string> asf_text = ReadTextFile(args.Get("asf"));
+    if (!asf_text.ok()) return ReportError(context, "search", asf_text.status());
+    v1::ExampleMetadata metadata;
+    metadata.set_asf_text(*std::move(asf_text));
+    metadata.set_fps(*fps);
+    metadata.set_name(query_name);
+    *metadata.mutable_options() = options;
+    response = context.client.SearchByExample(metadata, amc_path);
+  }
+  if (!response.ok()) return ReportError(context, "search", response.status());
+
+  const std::string svg_path = args.Get("svg");
+  if (!svg_path.empty()) {
+    const absl::Status written = WriteSvg(*response, query_name, svg_path);
+    if (!written.ok()) return ReportError(context, "search --svg", written);
+  }
+  if (context.json) {
+    PrintJson(context, *response, query_name, by_id ? *id : 0, svg_path);
+    return kExitOk;
+  }
+  client::TablePrinter table({{"rank", client::TablePrinter::Align::kRight},
+                              {"id", client::TablePrinter::Align::kRight},
+                              {"name"},
+                              {"label"},
+                              {"distance", client::TablePrinter::Align::kRight}});
+  int rank = 0;
+  for (const v1::SearchHit& hit : response->hits()) {
+    table.AddRow({absl::StrCat(++rank), absl::StrCat(hit.clip_id()), hit.name(), hit.label(),
+                  DistanceText(hit.distance())});
+  }
+  context.out << table.Render();
+  if (!svg_path.empty()) context.err << "wrote " << svg_path << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Command SearchCommand() {
+  return {
+      .name = "search",
+      .brief = "find the clips nearest to a stored or an example clip",
+      .usage = "search (--id ID | --asf SKELETON.asf --amc CLIP.amc) [-k N] [options]",
+      .summary =
+          "Finds the stored clips whose symbol histograms are nearest to a stored clip's "
+          "(--id) or to an example clip's (--asf/--amc, not stored). Prints rank, id, "
+          "name, label and distance, closest first.",
+      .flags = {{"id", '\0', "ID", "use the stored clip ID as the query"},
+                {"asf", '\0', "FILE", "skeleton of the example clip"},
+                {"amc", '\0', "FILE", "example clip"},
+                {"fps", '\0', "FPS", "frame rate of the example clip (default 120)"},
+                {"top-k", 'k', "N", "number of hits, 1 to 1000 (default 5)"},
+                {"metric", '\0', "NAME", "chi2 (default), l1, l2 or intersection"},
+                {"rerank", '\0', "NAME", "none (default), dtw-features or dtw-symbols"},
+                {"candidates", '\0', "N", "histogram candidates to re-rank (default: server's)"},
+                {"label", '\0', "LABEL", "only hits with this label"},
+                {"subject", '\0', "SUBJECT", "only hits of this subject"},
+                {"tag", '\0', "KEY=VALUE", "only hits with this tag", /*repeated=*/true},
+                {"include-self", '\0', "", "with --id: let the query clip itself be a hit"},
+                {"svg", '\0', "FILE", "also draw the query's histogram beside each hit's"}},
+      .run = RunSearch};
+}
+
+}  // namespace motionq::cli

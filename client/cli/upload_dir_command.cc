@@ -1,0 +1,279 @@
+// upload-dir: every AMC file of a folder, with a progress bar and a summary.
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "client/cli/command.h"
+#include "client/cli/exit_code.h"
+#include "client/json_writer.h"
+#include "client/progress_bar.h"
+
+namespace motionq::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LabelEntry {
+  std::string label;
+  std::string skeleton;  // ASF file name relative to the folder; may be empty
+};
+
+// Lines "CLIP<TAB>LABEL[<TAB>SKELETON]"; blank lines and lines starting with '#' are skipped.
+absl::StatusOr<std::map<std::string, LabelEntry>> ReadLabels(const std::string& path) {
+  absl::StatusOr<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  std::map<std::string, LabelEntry> labels;
+  int line_number = 0;
+  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (absl::StripAsciiWhitespace(line).empty() || line.front() == '#') continue;
+    std::vector<std::string> fields = absl::StrSplit(line, '\t');
+    if (fields.size() < 2 || fields.size() > 3 || fields[0].empty()) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "%s:%d: expected CLIP<TAB>LABEL[<TAB>SKELETON], got %d tab-separated fields", path,
+          line_number, fields.size()));
+    }
+    if (!labels.emplace(fields[0], LabelEntry{fields[1], fields.size() == 3 ? fields[2] : ""})
+             .second) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s:%d: clip %s is listed twice", path, line_number, fields[0]));
+    }
+  }
+  return labels;
+}
+
+struct ClipFile {
+  fs::path path;
+  uint64_t bytes = 0;
+};
+
+absl::StatusOr<std::vector<ClipFile>> ListAmcFiles(const fs::path& folder) {
+  std::error_code error;
+  fs::directory_iterator it(folder, error);
+  if (error) {
+    return absl::ErrnoToStatus(error.value(), absl::StrCat("cannot list ", folder.string()));
+  }
+  std::vector<ClipFile> files;
+  for (const fs::directory_entry& entry : it) {
+    if (!entry.is_regular_file(error)) continue;
+    if (absl::AsciiStrToLower(entry.path().extension().string()) != ".amc") continue;
+    files.push_back({entry.path(), entry.file_size(error)});
+  }
+  std::sort(files.begin(), files.end(),
+            [](const ClipFile& a, const ClipFile& b) { return a.path < b.path; });
+  return files;
+}
+
+// CMU names clips SUBJECT_TRIAL.amc; the subject is the part before the first '_'.
+std::string SubjectOf(const fs::path& clip) {
+  const std::string stem = clip.stem().string();
+  const auto underscore = stem.find('_');
+  return underscore == std::string::npos ? "" : stem.substr(0, underscore);
+}
+
+// A failure that is about the connection rather than one file: the remaining files would fail
+// the same way, so the batch stops.
+bool StopsBatch(const absl::Status& status) {
+  return absl::IsUnavailable(status) || absl::IsUnauthenticated(status) ||
+         absl::IsPermissionDenied(status) || absl::IsUnimplemented(status);
+}
+
+struct Outcome {
+  std::string file;
+  absl::Status status;
+  v1::UploadClipResponse response;
+  std::string label;
+};
+
+int RunUploadDir(CommandContext& context, const ParsedArgs& args) {
+  if (args.positionals().size() != 1) {
+    return UsageError(context, absl::StrCat("expected one folder, got ", args.positionals().size(),
+                                            " arguments"));
+  }
+  const absl::StatusOr<double> fps = args.GetDouble("fps", 120, 1, 10000);
+  if (!fps.ok()) return UsageError(context, fps.status().message());
+  absl::StatusOr<std::vector<v1::Tag>> tags = ParseTags(args);
+  if (!tags.ok()) return UsageError(context, tags.status().message());
+  const fs::path folder = args.positionals()[0];
+
+  std::map<std::string, LabelEntry> labels;
+  if (args.Has("labels")) {
+    absl::StatusOr<std::map<std::string, LabelEntry>> read = ReadLabels(args.Get("labels"));
+    if (!read.ok()) return ReportError(context, "upload-dir", read.status());
+    labels = *std::move(read);
+  }
+  absl::StatusOr<std::vector<ClipFile>> files = ListAmcFiles(folder);
+  if (!files.ok()) return ReportError(context, "upload-dir", files.status());
+  uint64_t total_bytes = 0;
+  for (const ClipFile& file : *files) total_bytes += file.bytes;
+
+  // ASF texts by path, read once per skeleton.
+  std::map<std::string, absl::StatusOr<std::string>> skeletons;
+  auto skeleton_text = [&](const std::string& path) -> const absl::StatusOr<std::string>& {
+    auto it = skeletons.find(path);
+    if (it == skeletons.end()) it = skeletons.emplace(path, ReadTextFile(path)).first;
+    return it->second;
+  };
+
+  std::ostream& progress_out = context.json ? context.err : context.out;
+  client::ProgressBar progress(progress_out, context.interactive && !context.json,
+                               static_cast<int>(files->size()), total_bytes);
+  std::vector<Outcome> outcomes;
+  absl::Status stop_status;
+  for (const ClipFile& file : *files) {
+    Outcome& outcome = outcomes.emplace_back();
+    outcome.file = file.path.filename().string();
+    const auto label_it = labels.find(outcome.file);
+    std::string skeleton_path;
+    if (args.Has("asf")) {
+      skeleton_path = args.Get("asf");
+    } else if (label_it != labels.end() && !label_it->second.skeleton.empty()) {
+      skeleton_path = (folder / label_it->second.skeleton).string();
+    } else {
+      skeleton_path = (folder / (SubjectOf(file.path) + ".asf")).string();
+    }
+    const absl::StatusOr<std::string>& asf = skeleton_text(skeleton_path);
+    if (!asf.ok()) {
+      outcome.status = absl::Status(
+          asf.status().code(), absl::StrCat("no skeleton: ", asf.status().message(),
+                                            " (give --asf, or a SKELETON column in --labels)"));
+    } else {
+      v1::ClipMetadata metadata;
+      metadata.set_name(outcome.file);
+      metadata.set_asf_text(*asf);
+      metadata.set_fps(*fps);
+      if (label_it != labels.end()) outcome.label = label_it->second.label;
+      metadata.set_label(outcome.label);
+      metadata.set_subject(SubjectOf(file.path));
+      for (const v1::Tag& tag : *tags) *metadata.add_tags() = tag;
+      absl::StatusOr<v1::UploadClipResponse> response =
+          context.client.UploadClip(metadata, file.path.string());
+      if (response.ok()) {
+        outcome.response = *std::move(response);
+      } else {
+        outcome.status = response.status();
+      }
+    }
+    if (outcome.status.ok()) {
+      progress.Advance(outcome.response.frame_count(), file.bytes,
+                       absl::StrFormat("ok %s: id %d, %d frames%s", outcome.file,
+                                       outcome.response.clip_id(), outcome.response.frame_count(),
+                                       outcome.response.created() ? "" : " (already stored)"),
+                       /*important=*/false);
+    } else {
+      progress.Advance(0, file.bytes,
+                       absl::StrFormat("FAILED %s: %s: %s", outcome.file,
+                                       absl::StatusCodeToString(outcome.status.code()),
+                                       outcome.status.message()),
+                       /*important=*/true);
+      if (StopsBatch(outcome.status)) {
+        stop_status = outcome.status;
+        break;
+      }
+    }
+  }
+  progress.Finish();
+
+  int uploaded = 0, created = 0;
+  std::vector<std::string> failed;
+  for (const Outcome& outcome : outcomes) {
+    if (outcome.status.ok()) {
+      ++uploaded;
+      if (outcome.response.created()) ++created;
+    } else {
+      failed.push_back(outcome.file);
+    }
+  }
+  const double seconds = absl::ToDoubleSeconds(progress.elapsed());
+  if (context.json) {
+    client::JsonWriter json;
+    json.BeginObject().Key("files").Uint(files->size()).Key("uploaded").BeginArray();
+    for (const Outcome& outcome : outcomes) {
+      if (!outcome.status.ok()) continue;
+      json.BeginObject()
+          .Key("file")
+          .String(outcome.file)
+          .Key("id")
+          .Int(outcome.response.clip_id())
+          .Key("label")
+          .String(outcome.label)
+          .Key("frames")
+          .Uint(outcome.response.frame_count())
+          .Key("created")
+          .Bool(outcome.response.created())
+          .EndObject();
+    }
+    json.EndArray().Key("failed").BeginArray();
+    for (const Outcome& outcome : outcomes) {
+      if (outcome.status.ok()) continue;
+      json.BeginObject()
+          .Key("file")
+          .String(outcome.file)
+          .Key("code")
+          .String(absl::StatusCodeToString(outcome.status.code()))
+          .Key("message")
+          .String(outcome.status.message())
+          .EndObject();
+    }
+    json.EndArray()
+        .Key("frames")
+        .Uint(progress.done_frames())
+        .Key("seconds")
+        .Double(seconds)
+        .Key("stopped")
+        .Bool(!stop_status.ok())
+        .EndObject();
+    context.out << json.text() << "\n";
+  } else {
+    context.out << absl::StrFormat(
+        "uploaded %d of %d clips (%d new, %d already stored), %d frames in %.1f s", uploaded,
+        files->size(), created, uploaded - created, progress.done_frames(), seconds);
+    if (!failed.empty()) {
+      context.out << absl::StrFormat("; %d failed: %s", failed.size(), absl::StrJoin(failed, ", "));
+    }
+    context.out << "\n";
+  }
+  if (!stop_status.ok()) {
+    context.err << "motionq: upload-dir stopped after " << outcomes.size() << " of "
+                << files->size() << " files: " << absl::StatusCodeToString(stop_status.code())
+                << ": " << stop_status.message() << "\n";
+    if (absl::IsUnavailable(stop_status)) {
+      context.err << "motionq: is motionq-server running at " << context.server_address
+                  << "? Set --server HOST:PORT or MOTIONQ_SERVER.\n";
+    }
+    return ExitCodeFor(stop_status);
+  }
+  return failed.empty() ? kExitOk : kExitPartialFailure;
+}
+
+}  // namespace
+
+Command UploadDirCommand() {
+  return {
+      .name = "upload-dir",
+      .brief = "upload every .amc file of a folder",
+      .usage = "upload-dir DIR [--labels FILE.tsv] [--asf SKELETON.asf] [options]",
+      .summary =
+          "Uploads every .amc file in DIR (not its subfolders), in name order. The skeleton of "
+          "NN_TT.amc is --asf if given, else the SKELETON column of --labels, else NN.asf in "
+          "DIR; the subject is NN. A file that fails is reported and skipped; the exit code is "
+          "1 if any failed. Shows a progress bar on a terminal and one line per file otherwise.",
+      .flags = {{"labels", '\0', "FILE.tsv",
+                 "labels: lines CLIP<TAB>LABEL[<TAB>SKELETON], '#' starts a comment"},
+                {"asf", '\0', "FILE", "skeleton for every clip"},
+                {"fps", '\0', "FPS", "frame rate of the AMC files (default 120)"},
+                {"tag", '\0', "KEY=VALUE", "annotate every clip", /*repeated=*/true}},
+      .default_deadline = absl::Seconds(120),
+      .run = RunUploadDir};
+}
+
+}  // namespace motionq::cli

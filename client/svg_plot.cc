@@ -1,0 +1,279 @@
+#include "client/svg_plot.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/string_view.h"
+
+namespace motionq::client {
+namespace {
+
+// One colour per symbol, in kSymbolNames order; "null" is a neutral grey.
+constexpr std::array<absl::string_view, kSymbolCount> kSymbolColours = {
+    "#bdbdbd", "#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#17becf", "#e6ab02", "#d62728"};
+
+constexpr absl::string_view kStyle =
+    "<style>text{font-family:DejaVu Sans,Arial,Helvetica,sans-serif;fill:#222}"
+    ".title{font-size:20px;font-weight:bold}.subtitle{font-size:13px;fill:#555}"
+    ".heading{font-size:14px;font-weight:bold}.tick{font-size:11px;fill:#555}"
+    ".axis{stroke:#444;stroke-width:1}.grid{stroke:#e4e4e4;stroke-width:1}"
+    ".value{font-size:11px}.legend-label{font-size:12px}"
+    ".panel-title{font-size:12px;font-weight:bold}.panel-subtitle{font-size:11px;fill:#555}"
+    ".query-marker{stroke:#000;stroke-width:2}</style>\n";
+
+std::string Num(double value) { return absl::StrFormat("%.2f", value); }
+
+void OpenSvg(std::string& svg, double width, double height, absl::string_view title) {
+  absl::StrAppend(&svg, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n",
+                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"", Num(width), "\" height=\"",
+                  Num(height), "\" viewBox=\"0 0 ", Num(width), " ", Num(height), "\">\n<title>",
+                  XmlEscape(title), "</title>\n", kStyle,
+                  "<rect class=\"background\" x=\"0\" y=\"0\" width=\"", Num(width), "\" height=\"",
+                  Num(height), "\" fill=\"#ffffff\"/>\n");
+}
+
+void Text(std::string& svg, double x, double y, absl::string_view css_class, absl::string_view text,
+          absl::string_view anchor = "start") {
+  absl::StrAppend(&svg, "<text class=\"", css_class, "\" x=\"", Num(x), "\" y=\"", Num(y),
+                  "\" text-anchor=\"", anchor, "\">", XmlEscape(text), "</text>\n");
+}
+
+void Line(std::string& svg, double x1, double y1, double x2, double y2,
+          absl::string_view css_class) {
+  absl::StrAppend(&svg, "<line class=\"", css_class, "\" x1=\"", Num(x1), "\" y1=\"", Num(y1),
+                  "\" x2=\"", Num(x2), "\" y2=\"", Num(y2), "\"/>\n");
+}
+
+// A step of 1, 2 or 5 times a power of ten giving about `target` intervals over `span`.
+double NiceStep(double span, int target) {
+  if (!(span > 0)) return 1;
+  const double raw = span / target;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double factor : {1.0, 2.0, 5.0}) {
+    if (raw <= factor * magnitude) return factor * magnitude;
+  }
+  return 10 * magnitude;
+}
+
+// The histogram scale's top: the largest bin rounded up to a tenth, at least 0.1.
+double HistogramTop(double largest) {
+  return std::clamp(std::ceil(largest * 10 - 1e-9) / 10, 0.1, 1.0);
+}
+
+std::string Percent(double fraction) { return absl::StrFormat("%.1f%%", 100 * fraction); }
+
+// Eight bars in the box (x, y, width, height) scaled so that `top` fills the height.
+// `marker` (the query's bins) draws a horizontal tick per bin when given.
+void Bars(std::string& svg, double x, double y, double width, double height, double top,
+          const HistogramBins& bins, const HistogramBins* marker, bool value_labels,
+          double name_font_px) {
+  const double slot = width / kSymbolCount;
+  const double bar_width = slot * 0.66;
+  for (int s = 0; s < kSymbolCount; ++s) {
+    const double fraction = std::clamp(bins[s], 0.0, 1.0);
+    const double bar_height = height * std::min(fraction / top, 1.0);
+    const double bar_x = x + s * slot + (slot - bar_width) / 2;
+    const std::string name(SymbolName(s));
+    absl::StrAppend(&svg, "<rect class=\"bar\" data-symbol=\"", name, "\" data-fraction=\"",
+                    absl::StrFormat("%.6f", fraction), "\" x=\"", Num(bar_x), "\" y=\"",
+                    Num(y + height - bar_height), "\" width=\"", Num(bar_width), "\" height=\"",
+                    Num(bar_height), "\" fill=\"", kSymbolColours[s], "\"><title>", name, ": ",
+                    Percent(fraction), "</title></rect>\n");
+    if (value_labels) {
+      Text(svg, bar_x + bar_width / 2, y + height - bar_height - 5, "value", Percent(fraction),
+           "middle");
+    }
+    if (marker != nullptr) {
+      const double marker_y = y + height - height * std::min((*marker)[s] / top, 1.0);
+      Line(svg, bar_x - 3, marker_y, bar_x + bar_width + 3, marker_y, "query-marker");
+    }
+    absl::StrAppend(&svg, "<text class=\"tick\" x=\"", Num(bar_x + bar_width / 2), "\" y=\"",
+                    Num(y + height + name_font_px + 3), "\" text-anchor=\"middle\" style=\"",
+                    "font-size:", Num(name_font_px), "px\">", name, "</text>\n");
+  }
+  Line(svg, x, y + height, x + width, y + height, "axis");
+}
+
+void Legend(std::string& svg, double x, double y, double item_width) {
+  absl::StrAppend(&svg, "<g class=\"legend\">\n");
+  for (int s = 0; s < kSymbolCount; ++s) {
+    const double item_x = x + s * item_width;
+    absl::StrAppend(&svg, "<g class=\"legend-item\" data-symbol=\"", SymbolName(s), "\"><rect x=\"",
+                    Num(item_x), "\" y=\"", Num(y - 11), "\" width=\"14\" ",
+                    "height=\"14\" fill=\"", kSymbolColours[s], "\"/>");
+    Text(svg, item_x + 20, y, "legend-label", SymbolName(s));
+    absl::StrAppend(&svg, "</g>\n");
+  }
+  absl::StrAppend(&svg, "</g>\n");
+}
+
+}  // namespace
+
+std::string XmlEscape(absl::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out.append("&amp;");
+        break;
+      case '<':
+        out.append("&lt;");
+        break;
+      case '>':
+        out.append("&gt;");
+        break;
+      case '"':
+        out.append("&quot;");
+        break;
+      case '\'':
+        out.append("&apos;");
+        break;
+      default:
+        // Control characters other than tab and newline are not allowed in XML 1.0.
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') {
+          out.push_back(' ');
+        } else {
+          out.push_back(c);
+        }
+    }
+  }
+  return out;
+}
+
+std::string RenderClipSvg(const ClipPlot& clip) {
+  constexpr double kWidth = 960, kHeight = 560, kLeft = 70, kRight = 30;
+  constexpr double kPlotWidth = kWidth - kLeft - kRight;
+  constexpr double kTimelineTop = 104, kTimelineHeight = 56;
+  constexpr double kHistogramTop = 300, kHistogramHeight = 200;
+
+  const double fps = clip.fps > 0 ? clip.fps : 120;
+  const double duration = clip.frame_count / fps;
+  uint64_t window_count = 0;
+  for (const PlotRun& run : clip.runs) window_count += run.length;
+  double stride = clip.stride_seconds, window = clip.window_seconds;
+  if (!(stride > 0 && window > 0)) {
+    stride = window_count > 0 ? duration / window_count : 0;
+    window = stride;
+  }
+  // Window i is drawn over its stride-wide slot centred on the window's centre.
+  const double first_start = (window - stride) / 2;
+  const double axis_end = std::max({duration, first_start + window_count * stride, 1e-9});
+  const auto time_x = [&](double t) { return kLeft + kPlotWidth * t / axis_end; };
+
+  std::string svg;
+  const std::string title =
+      clip.label.empty() ? clip.name : absl::StrCat(clip.name, " (", clip.label, ")");
+  OpenSvg(svg, kWidth, kHeight, title);
+  Text(svg, kLeft, 34, "title", clip.name);
+  std::string subtitle = clip.label.empty() ? "no label" : absl::StrCat("label: ", clip.label);
+  absl::StrAppendFormat(&subtitle, "   |   %d frames at %g fps = %.2f s   |   %d windows",
+                        clip.frame_count, fps, duration, window_count);
+  Text(svg, kLeft, 58, "subtitle", subtitle);
+
+  Text(svg, kLeft, 92, "heading", "Symbol timeline");
+  absl::StrAppend(&svg, "<rect class=\"timeline-frame\" x=\"", Num(kLeft), "\" y=\"",
+                  Num(kTimelineTop), "\" width=\"", Num(kPlotWidth), "\" height=\"",
+                  Num(kTimelineHeight), "\" fill=\"#f4f4f4\" stroke=\"#999\"/>\n",
+                  "<g class=\"timeline\">\n");
+  uint64_t start_window = 0;
+  for (const PlotRun& run : clip.runs) {
+    const double t0 = first_start + start_window * stride;
+    const double t1 = first_start + (start_window + run.length) * stride;
+    const std::string name(SymbolName(run.symbol));
+    const absl::string_view colour =
+        run.symbol >= 0 && run.symbol < kSymbolCount ? kSymbolColours[run.symbol] : "#000000";
+    absl::StrAppend(&svg, "<rect class=\"run\" data-symbol=\"", name, "\" data-start-window=\"",
+                    start_window, "\" data-windows=\"", run.length, "\" x=\"", Num(time_x(t0)),
+                    "\" y=\"", Num(kTimelineTop), "\" width=\"", Num(time_x(t1) - time_x(t0)),
+                    "\" height=\"", Num(kTimelineHeight), "\" fill=\"", colour, "\"><title>",
+                    absl::StrFormat("%s: %.2f-%.2f s (%d windows)", name, t0, t1, run.length),
+                    "</title></rect>\n");
+    start_window += run.length;
+  }
+  absl::StrAppend(&svg, "</g>\n");
+  const double axis_y = kTimelineTop + kTimelineHeight;
+  Line(svg, kLeft, axis_y, kLeft + kPlotWidth, axis_y, "axis");
+  const double step = NiceStep(axis_end, 10);
+  for (double t = 0; t <= axis_end + 1e-9; t += step) {
+    Line(svg, time_x(t), axis_y, time_x(t), axis_y + 5, "axis");
+    Text(svg, time_x(t), axis_y + 18, "tick", absl::StrFormat("%g", std::round(t * 100) / 100),
+         "middle");
+  }
+  Text(svg, kLeft + kPlotWidth / 2, axis_y + 36, "tick", "time (s)", "middle");
+  Legend(svg, kLeft, axis_y + 64, kPlotWidth / kSymbolCount);
+
+  Text(svg, kLeft, kHistogramTop - 24, "heading", "Symbol histogram");
+  const double top = HistogramTop(*std::max_element(clip.histogram.begin(), clip.histogram.end()));
+  const double tick_step = top <= 0.3 ? 0.05 : 0.1;
+  for (double v = 0; v <= top + 1e-9; v += tick_step) {
+    const double y = kHistogramTop + kHistogramHeight * (1 - v / top);
+    Line(svg, kLeft, y, kLeft + kPlotWidth, y, "grid");
+    Text(svg, kLeft - 8, y + 4, "tick", absl::StrFormat("%.0f%%", v * 100), "end");
+  }
+  absl::StrAppend(&svg, "<g class=\"histogram\">\n");
+  Bars(svg, kLeft, kHistogramTop, kPlotWidth, kHistogramHeight, top, clip.histogram, nullptr,
+       /*value_labels=*/true, 13);
+  absl::StrAppend(&svg, "</g>\n");
+  Line(svg, kLeft, kHistogramTop, kLeft, kHistogramTop + kHistogramHeight, "axis");
+  absl::StrAppend(&svg, "<text class=\"tick\" transform=\"translate(18 ",
+                  Num(kHistogramTop + kHistogramHeight / 2),
+                  ") rotate(-90)\" text-anchor=\"middle\">fraction of windows</text>\n");
+  absl::StrAppend(&svg, "</svg>\n");
+  return svg;
+}
+
+std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<HistogramPanel>& hits) {
+  constexpr int kColumns = 4;
+  constexpr double kPanelWidth = 230, kPanelHeight = 200, kGap = 16, kMargin = 20;
+  constexpr double kHeaderHeight = 92;
+  const int panel_count = 1 + static_cast<int>(hits.size());
+  const int columns = std::min(kColumns, panel_count);
+  const int rows = (panel_count + kColumns - 1) / kColumns;
+  const double width = std::max(2 * kMargin + columns * kPanelWidth + (columns - 1) * kGap, 640.0);
+  const double height = kHeaderHeight + rows * (kPanelHeight + kGap) + kMargin;
+
+  double largest = *std::max_element(query.bins.begin(), query.bins.end());
+  for (const HistogramPanel& hit : hits) {
+    largest = std::max(largest, *std::max_element(hit.bins.begin(), hit.bins.end()));
+  }
+  const double top = HistogramTop(largest);
+
+  std::string svg;
+  OpenSvg(svg, width, height, absl::StrCat("search: ", query.title));
+  Text(svg, kMargin, 30, "title", absl::StrCat("Search: ", query.title));
+  Text(svg, kMargin, 50, "subtitle",
+       absl::StrFormat("%d hits; every panel on the same scale (0-%.0f%%); black ticks mark the "
+                       "query's bins",
+                       hits.size(), top * 100));
+  Legend(svg, kMargin, 76, 70);
+
+  for (int p = 0; p < panel_count; ++p) {
+    const HistogramPanel& panel = p == 0 ? query : hits[p - 1];
+    const double x = kMargin + (p % kColumns) * (kPanelWidth + kGap);
+    const double y = kHeaderHeight + (p / kColumns) * (kPanelHeight + kGap);
+    absl::StrAppend(&svg, "<g class=\"histogram", p == 0 ? " query" : " hit", "\" data-panel=\"", p,
+                    "\">\n<rect class=\"panel\" x=\"", Num(x), "\" y=\"", Num(y), "\" width=\"",
+                    Num(kPanelWidth), "\" height=\"", Num(kPanelHeight), "\" fill=\"",
+                    p == 0 ? "#fff8e6" : "#fafafa", "\" stroke=\"", p == 0 ? "#e0a000" : "#cccccc",
+                    "\"/>\n");
+    // Long clip names are cut so that they stay inside the panel.
+    std::string title = panel.title;
+    if (title.size() > 32) {
+      std::size_t cut = 30;
+      while (cut > 0 && (static_cast<unsigned char>(title[cut]) & 0xC0) == 0x80) --cut;
+      title = title.substr(0, cut) + "...";
+    }
+    Text(svg, x + 8, y + 18, "panel-title", title);
+    Text(svg, x + 8, y + 34, "panel-subtitle", panel.subtitle);
+    Bars(svg, x + 8, y + 46, kPanelWidth - 16, kPanelHeight - 70, top, panel.bins,
+         p == 0 ? nullptr : &query.bins, /*value_labels=*/false, 10);
+    absl::StrAppend(&svg, "</g>\n");
+  }
+  absl::StrAppend(&svg, "</svg>\n");
+  return svg;
+}
+
+}  // namespace motionq::client

@@ -1,0 +1,58 @@
+// SVG pictures of quantized clips, written as text with no plotting library:
+// - a clip's symbol timeline (the paper's Figure 4) above its 8-bin histogram (Figure 6);
+// - a search: the query's histogram beside each hit's, on one shared scale.
+//
+// Elements carry classes for tools and tests: every timeline run is a <rect class="run"
+// data-symbol=...>, every histogram bar a <rect class="bar" data-symbol=...> (one per symbol,
+// zero-height when the symbol is absent), each histogram panel a <g class="histogram">.
+// Pure functions of their input; text is XML-escaped. Thread-safe.
+#ifndef MOTIONQ_CLIENT_SVG_PLOT_H_
+#define MOTIONQ_CLIENT_SVG_PLOT_H_
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/strings/string_view.h"
+#include "client/symbol_names.h"
+
+namespace motionq::client {
+
+using HistogramBins = std::array<double, kSymbolCount>;
+
+struct PlotRun {
+  int symbol = 0;       // numeric motionq.v1.Symbol
+  uint32_t length = 0;  // windows
+};
+
+struct ClipPlot {
+  std::string name;
+  std::string label;
+  double fps = 120;
+  uint32_t frame_count = 0;
+  std::vector<PlotRun> runs;
+  HistogramBins histogram{};
+  // The codebook's window length and stride in seconds; when either is 0 the windows are
+  // spread evenly over the clip's duration.
+  double window_seconds = 0;
+  double stride_seconds = 0;
+};
+
+std::string RenderClipSvg(const ClipPlot& clip);
+
+struct HistogramPanel {
+  std::string title;     // e.g. "#1 07_01.amc"
+  std::string subtitle;  // e.g. "walk  d=0.012"
+  HistogramBins bins{};
+};
+
+// The query's panel first, then one per hit; hit panels also mark the query's bins.
+std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<HistogramPanel>& hits);
+
+// Escapes &, <, >, " and ' for XML text and attribute values.
+std::string XmlEscape(absl::string_view text);
+
+}  // namespace motionq::client
+
+#endif  // MOTIONQ_CLIENT_SVG_PLOT_H_
