@@ -56,8 +56,8 @@ struct TrainingOptions {
   int restarts = 8;          // k-means++ starts (>= 0)
   bool corner_start = true;  // also start EM from the cube corners
   int kmeans_iterations = 50;
-  int em_iterations = 300;
-  double em_tolerance = 1e-7;    // stop when the mean log-likelihood per window gains less
+  int em_iterations = 1000;
+  double em_tolerance = 1e-6;    // stop when the mean log-likelihood per window gains less
   double variance_floor = 1e-3;  // in normalised units
 };
 

@@ -37,7 +37,7 @@ struct RetrievalOptions {
   HistogramMetric metric = HistogramMetric::kChiSquare;
   Rerank rerank = Rerank::kDtwFeatures;
   int candidates = 16;  // histogram candidates re-ranked by DTW
-  DtwOptions dtw;
+  DtwOptions dtw = {.band_fraction = 0.2};
 };
 
 // What retrieval knows of one clip. `features` are normalised (Codebook::Normalise).

@@ -39,13 +39,19 @@ void Unwrap(double period, double* column, int frame_count) {
   }
 }
 
-// Backward difference times fps; frame 0 takes frame 1's velocity.
+// Velocity in length units per kVelocityTimeUnit seconds: the CMU capture interval, so at CMU
+// rates it is the per-frame displacement. Per second, translation would outweigh every angle of
+// the torso (a walk covers ~100 units/s); per frame, it would depend on the rate.
+constexpr double kVelocityTimeUnit = 1.0 / 120.0;
+
+// Backward difference; frame 0 takes frame 1's velocity.
 void ToVelocity(double fps, double* column, int frame_count) {
   if (frame_count < 2) {
     column[0] = 0;
     return;
   }
-  for (int t = frame_count - 1; t >= 1; --t) column[t] = (column[t] - column[t - 1]) * fps;
+  const double scale = fps * kVelocityTimeUnit;
+  for (int t = frame_count - 1; t >= 1; --t) column[t] = (column[t] - column[t - 1]) * scale;
   column[0] = column[1];
 }
 

@@ -33,7 +33,7 @@ namespace motionq {
 enum class FeatureVariant : std::uint8_t {
   kRaw,                        // paper-faithful: raw channel values
   kCentered,                   // each window's per-channel mean subtracted
-  kCenteredVelocity,           // centred; root translation as velocity (units per second)
+  kCenteredVelocity,           // centred; root translation as velocity (units per 1/120 s)
   kCenteredVelocityUnwrapped,  // as kCenteredVelocity, Euler angles unwrapped over time
 };
 

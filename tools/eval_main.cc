@@ -40,12 +40,13 @@ ABSL_FLAG(std::string, covariance, "isotropic", "shared isotropic or diagonal va
 ABSL_FLAG(std::string, metric, "chi-square", "l1, l2, chi-square or intersection");
 ABSL_FLAG(std::string, rerank, "dtw-features", "none, dtw-features or dtw-symbols");
 ABSL_FLAG(int, rerank_candidates, 16, "histogram candidates re-ranked by DTW");
-ABSL_FLAG(double, band, 1.0, "DTW Sakoe-Chiba band as a fraction of the length (1 = none)");
+ABSL_FLAG(double, band, 0.2, "DTW Sakoe-Chiba band as a fraction of the length (1 = none)");
 ABSL_FLAG(std::string, seeds, "1", "comma-separated seeds; several report mean and spread");
 ABSL_FLAG(int, restarts, 8, "k-means++ restarts of the codebook fit");
 ABSL_FLAG(bool, corner_start, true, "also start EM at the cube corners");
 ABSL_FLAG(double, fps, 120.0, "frame rate of the AMC clips");
 ABSL_FLAG(int, threads, 2, "worker threads");
+ABSL_FLAG(bool, show_errors, false, "list every misclassified clip (per seed)");
 
 namespace motionq::tools {
 namespace {
@@ -125,6 +126,14 @@ absl::Status Run() {
     MOTIONQ_ASSIGN_OR_RETURN(
         std::vector<int> predicted,
         LeaveOneOutPredictions(clips, truth, train, train_truth, settings, seed));
+    if (absl::GetFlag(FLAGS_show_errors)) {
+      for (size_t i = 0; i < clips.size(); ++i) {
+        if (predicted[i] == truth[i]) continue;
+        std::cout << absl::StrFormat("seed %llu: %s (%s) classified as %s\n", seed,
+                                     clips[i].listing.clip, categories[truth[i]],
+                                     predicted[i] < 0 ? "nothing" : categories[predicted[i]]);
+      }
+    }
     runs.push_back(Score(categories, truth, predicted));
   }
   const MultiRunReport report = Combine(std::move(runs));
