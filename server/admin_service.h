@@ -1,0 +1,27 @@
+// motionq.v1.AdminService over a MotionEngine: request validation and proto conversion only.
+//
+// Thread safety: as IngestServiceImpl. The engine must outlive the service.
+#ifndef MOTIONQ_SERVER_ADMIN_SERVICE_H_
+#define MOTIONQ_SERVER_ADMIN_SERVICE_H_
+
+#include "motionq/v1/admin.grpc.pb.h"
+#include "server/motion_engine.h"
+
+namespace motionq::server {
+
+class AdminServiceImpl final : public v1::AdminService::Service {
+ public:
+  explicit AdminServiceImpl(MotionEngine* engine) : engine_(*engine) {}
+
+  grpc::Status TrainCodebook(grpc::ServerContext* context, const v1::TrainCodebookRequest* request,
+                             v1::TrainCodebookResponse* response) override;
+  grpc::Status GetStats(grpc::ServerContext* context, const v1::GetStatsRequest* request,
+                        v1::GetStatsResponse* response) override;
+
+ private:
+  MotionEngine& engine_;
+};
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_ADMIN_SERVICE_H_

@@ -1,0 +1,95 @@
+// The server's in-memory search index: every stored clip's histogram under the active
+// codebook, with the clip fields that searches filter on and that hits report.
+//
+// Histograms live in one contiguous float array scanned by core/knn (NearestHistograms), so an
+// unfiltered search over 100,000 clips is one vectorised pass. A filtered search first gathers
+// the matching rows, then scans them the same way.
+//
+// Thread safety: all methods may be called concurrently. Searches take a shared lock;
+// Upsert/Remove/Reset take an exclusive one, so a search sees the index either before or after
+// a change, never half of it. The index does not talk to storage: the caller updates it after
+// its database write commits, and serialises those updates with the writes themselves, so the
+// index order of changes matches the database's.
+#ifndef MOTIONQ_SERVER_HISTOGRAM_INDEX_H_
+#define MOTIONQ_SERVER_HISTOGRAM_INDEX_H_
+
+#include <cstdint>
+#include <optional>
+#include <shared_mutex>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "core/histogram_distance.h"
+#include "core/knn.h"
+#include "core/symbol.h"
+
+namespace motionq::server {
+
+using Tags = std::vector<std::pair<std::string, std::string>>;
+
+// What the index keeps per clip besides its histogram.
+struct IndexedClipInfo {
+  std::int64_t clip_id = 0;
+  std::string name;
+  std::string label;
+  std::string subject;
+  Tags tags;
+  Histogram histogram{};
+};
+
+// Exact-match restriction of a search; an unset field matches everything.
+struct IndexFilter {
+  std::optional<std::string> label;
+  std::optional<std::string> subject;
+  Tags tags;  // every key=value must be present on the clip
+
+  bool empty() const { return !label && !subject && tags.empty(); }
+  bool Matches(const IndexedClipInfo& clip) const;
+};
+
+struct IndexHit {
+  IndexedClipInfo clip;
+  double distance = 0;
+};
+
+struct IndexSearch {
+  Histogram query{};
+  int k = 10;
+  HistogramMetric metric = HistogramMetric::kChiSquare;
+  IndexFilter filter;
+  std::optional<std::int64_t> exclude;  // e.g. the query clip itself
+};
+
+class SharedHistogramIndex {
+ public:
+  // Replaces the whole content (start-up, codebook switch).
+  void Reset(std::int64_t codebook_version, std::vector<IndexedClipInfo> clips);
+  // Adds the clip, or replaces the entry with the same id.
+  void Upsert(IndexedClipInfo clip);
+  // False when the id was not indexed.
+  bool Remove(std::int64_t clip_id);
+
+  std::optional<IndexedClipInfo> Find(std::int64_t clip_id) const;
+  // The k nearest clips, closest first, ties by smaller id.
+  std::vector<IndexHit> Search(const IndexSearch& search) const;
+
+  std::size_t size() const;
+  std::int64_t codebook_version() const;
+
+ private:
+  void AppendLocked(IndexedClipInfo clip);
+
+  mutable std::shared_mutex mutex_;
+  std::int64_t codebook_version_ = 0;
+  // Row i of `histograms_` (8 floats) and `ids_[i]` belong to `clips_[i]`.
+  std::vector<float> histograms_;
+  std::vector<std::int64_t> ids_;
+  std::vector<IndexedClipInfo> clips_;
+  std::unordered_map<std::int64_t, std::size_t> row_of_;
+};
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_HISTOGRAM_INDEX_H_

@@ -1,0 +1,36 @@
+// motionq.v1.IngestService over a MotionEngine: request validation and proto conversion only.
+//
+// Thread safety: gRPC calls the handlers from many threads; the engine is thread-safe and the
+// service holds no other state. The engine must outlive the service.
+#ifndef MOTIONQ_SERVER_INGEST_SERVICE_H_
+#define MOTIONQ_SERVER_INGEST_SERVICE_H_
+
+#include "motionq/v1/ingest.grpc.pb.h"
+#include "server/motion_engine.h"
+
+namespace motionq::server {
+
+class IngestServiceImpl final : public v1::IngestService::Service {
+ public:
+  explicit IngestServiceImpl(MotionEngine* engine) : engine_(*engine) {}
+
+  grpc::Status RegisterSkeleton(grpc::ServerContext* context,
+                                const v1::RegisterSkeletonRequest* request,
+                                v1::RegisterSkeletonResponse* response) override;
+  grpc::Status UploadClip(grpc::ServerContext* context,
+                          grpc::ServerReader<v1::UploadClipRequest>* stream,
+                          v1::UploadClipResponse* response) override;
+  grpc::Status GetClip(grpc::ServerContext* context, const v1::GetClipRequest* request,
+                       v1::GetClipResponse* response) override;
+  grpc::Status ListClips(grpc::ServerContext* context, const v1::ListClipsRequest* request,
+                         v1::ListClipsResponse* response) override;
+  grpc::Status DeleteClip(grpc::ServerContext* context, const v1::DeleteClipRequest* request,
+                          v1::DeleteClipResponse* response) override;
+
+ private:
+  MotionEngine& engine_;
+};
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_INGEST_SERVICE_H_

@@ -1,0 +1,89 @@
+// Reads an upload-shaped client stream (UploadClip, SearchByExample): one metadata message, then
+// AMC byte chunks, into an AssembledClip. Shared by the ingest and query services.
+//
+// Cancellation and deadlines are checked before every message, so a client that gives up stops
+// the work promptly; the clip is only ever stored by the caller, after this returns OK.
+#ifndef MOTIONQ_SERVER_INTERNAL_CLIP_STREAM_H_
+#define MOTIONQ_SERVER_INTERNAL_CLIP_STREAM_H_
+
+#include <grpcpp/server_context.h>
+#include <grpcpp/support/sync_stream.h>
+
+#include <chrono>
+#include <functional>
+#include <type_traits>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "core/status.h"
+#include "server/motion_engine.h"
+
+namespace motionq::server::internal {
+
+// CANCELLED or DEADLINE_EXCEEDED once the call is over for the client; OK otherwise.
+inline absl::Status CallLiveness(grpc::ServerContext* context) {
+  if (!context->IsCancelled()) return absl::OkStatus();
+  if (context->deadline() <= std::chrono::system_clock::now()) {
+    return absl::DeadlineExceededError("the deadline expired before the upload completed");
+  }
+  return absl::CancelledError("the client cancelled the call");
+}
+
+template <typename Request>
+using MetadataOf = std::decay_t<decltype(std::declval<const Request&>().metadata())>;
+
+// Reads the whole stream. `metadata` receives the first message's metadata, which
+// `check_metadata` vets before any AMC chunk is read.
+template <typename Request>
+absl::StatusOr<AssembledClip> ReceiveClip(
+    grpc::ServerContext* context, grpc::ServerReaderInterface<Request>* stream,
+    MotionEngine& engine, bool for_storage, MetadataOf<Request>* metadata,
+    const std::function<absl::Status(const MetadataOf<Request>&)>& check_metadata) {
+  using Metadata = MetadataOf<Request>;
+  Request request;
+  MOTIONQ_RETURN_IF_ERROR(CallLiveness(context));
+  if (!stream->Read(&request)) {
+    MOTIONQ_RETURN_IF_ERROR(CallLiveness(context));
+    return absl::InvalidArgumentError("empty stream: the first message must carry metadata");
+  }
+  if (request.payload_case() != Request::kMetadata) {
+    return absl::InvalidArgumentError("the first message must carry metadata");
+  }
+  *metadata = std::move(*request.mutable_metadata());
+  MOTIONQ_RETURN_IF_ERROR(check_metadata(*metadata));
+
+  std::shared_ptr<const ResolvedSkeleton> skeleton;
+  switch (metadata->skeleton_case()) {
+    case Metadata::kSkeletonId: {
+      MOTIONQ_ASSIGN_OR_RETURN(skeleton, engine.SkeletonById(metadata->skeleton_id()));
+      break;
+    }
+    case Metadata::kAsfText: {
+      MOTIONQ_ASSIGN_OR_RETURN(skeleton, engine.ParseSkeleton(metadata->asf_text()));
+      break;
+    }
+    default:
+      return absl::InvalidArgumentError("metadata must give skeleton_id or asf_text");
+  }
+  MOTIONQ_ASSIGN_OR_RETURN(
+      ClipAssembler assembler,
+      engine.StartClip(std::move(skeleton), metadata->name(), metadata->fps(), for_storage));
+
+  for (int message = 2;; ++message) {
+    MOTIONQ_RETURN_IF_ERROR(CallLiveness(context));
+    if (!stream->Read(&request)) break;
+    if (request.payload_case() != Request::kAmcChunk) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("message ", message, ": expected amc_chunk after the metadata"));
+    }
+    MOTIONQ_RETURN_IF_ERROR(assembler.Feed(request.amc_chunk()));
+  }
+  MOTIONQ_RETURN_IF_ERROR(CallLiveness(context));
+  return assembler.Finish();
+}
+
+}  // namespace motionq::server::internal
+
+#endif  // MOTIONQ_SERVER_INTERNAL_CLIP_STREAM_H_

@@ -1,0 +1,71 @@
+// motionq-server: serves the motion database over gRPC. See server/server_config.h for flags.
+//
+// SIGTERM and SIGINT are blocked in every thread and taken by a dedicated sigwait thread, which
+// starts a graceful shutdown: stop accepting, give in-flight calls the grace period, then close
+// the database and exit 0.
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "server/server.h"
+#include "server/server_config.h"
+
+int main(int argc, char** argv) {
+  using motionq::server::MotionqServer;
+
+  // Before any thread exists, so that every thread (gRPC's included) inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  auto config = motionq::server::ParseServerConfig(
+      args, [](const std::string& name) -> std::optional<std::string> {
+        const char* value = std::getenv(name.c_str());
+        if (value == nullptr) return std::nullopt;
+        return std::string(value);
+      });
+  if (!config.ok()) {
+    std::fprintf(stderr, "motionq-server: %s\n%s", std::string(config.status().message()).c_str(),
+                 motionq::server::ServerUsage().c_str());
+    return 2;
+  }
+  if (config->show_help) {
+    std::fputs(motionq::server::ServerUsage().c_str(), stdout);
+    return 0;
+  }
+
+  spdlog::set_default_logger(spdlog::stderr_logger_mt("motionq-server"));
+  spdlog::set_level(spdlog::level::from_str(config->log_level));
+  spdlog::flush_on(spdlog::level::info);
+
+  auto server = MotionqServer::Start(config->server);
+  if (!server.ok()) {
+    spdlog::critical("cannot start: {}", server.status().ToString());
+    return 1;
+  }
+  spdlog::info("database {}, codebook version {}, {} clips indexed", config->server.engine.db_path,
+               (*server)->engine().codebook()->version, (*server)->engine().index().size());
+
+  std::thread signal_thread([&signals, &server, grace = config->shutdown_grace] {
+    int signal_number = 0;
+    sigwait(&signals, &signal_number);
+    spdlog::info("signal {}: shutting down (grace {} ms)", signal_number, grace.count());
+    (*server)->Shutdown(grace);
+  });
+  (*server)->Wait();
+  signal_thread.join();
+  server->reset();  // closes the database
+  spdlog::info("stopped");
+  return 0;
+}

@@ -1,0 +1,558 @@
+#include "server/motion_engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "core/asf_reader.h"
+#include "core/codebook_file.h"
+#include "core/status.h"
+#include "core/window_features.h"
+
+namespace motionq::server {
+namespace {
+
+constexpr std::size_t kMaxNameBytes = 256;
+constexpr double kMaxFps = 10000;
+
+absl::Status Annotate(const absl::Status& status, std::string_view context) {
+  return absl::Status(status.code(), absl::StrCat(std::string(context), ": ", status.message()));
+}
+
+}  // namespace
+
+absl::Status ValidateClipLabels(const ClipLabels& labels) {
+  if (labels.name.empty()) return absl::InvalidArgumentError("clip name is required");
+  if (labels.name.size() > kMaxNameBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("clip name is longer than ", kMaxNameBytes, " bytes"));
+  }
+  for (std::size_t i = 0; i < labels.tags.size(); ++i) {
+    if (labels.tags[i].first.empty())
+      return absl::InvalidArgumentError("tag keys must be non-empty");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (labels.tags[j].first == labels.tags[i].first) {
+        return absl::InvalidArgumentError("tag keys must be distinct");
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+namespace {
+
+IndexedClipInfo InfoOf(std::int64_t clip_id, const storage::ClipMetadata& metadata,
+                       const Histogram& histogram) {
+  return {clip_id, metadata.name, metadata.label, metadata.subject, metadata.tags, histogram};
+}
+
+std::int64_t FileSizeOrZero(const std::string& path) {
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path, error);
+  return error ? 0 : static_cast<std::int64_t>(size);
+}
+
+}  // namespace
+
+std::string ChannelLayoutOf(const Skeleton& skeleton) {
+  std::string layout;
+  for (std::size_t s = 0; s < skeleton.segments.size(); ++s) {
+    const Segment& segment = skeleton.segments[s];
+    if (segment.dofs.empty()) continue;
+    if (!layout.empty()) layout += ';';
+    absl::StrAppend(&layout, segment.name, ":");
+    for (std::size_t d = 0; d < segment.dofs.size(); ++d) {
+      absl::StrAppend(&layout, d == 0 ? "" : ",", std::string(DofName(segment.dofs[d])));
+    }
+  }
+  return layout;
+}
+
+// ---------------------------------------------------------------------------------------------
+// ClipAssembler
+
+ClipAssembler::ClipAssembler(std::shared_ptr<const ResolvedSkeleton> skeleton,
+                             std::shared_ptr<const ActiveCodebook> codebook, std::string name,
+                             double fps, std::size_t max_bytes, bool keep_bytes)
+    : skeleton_(std::move(skeleton)),
+      codebook_(std::move(codebook)),
+      name_(std::move(name)),
+      fps_(fps),
+      max_bytes_(max_bytes),
+      keep_bytes_(keep_bytes),
+      reader_(skeleton_->skeleton,
+              AmcReaderOptions{.source_name = name_, .fps = fps, .max_bytes = max_bytes + 1}) {}
+
+absl::Status ClipAssembler::Feed(std::string_view chunk) {
+  if (!status_.ok()) return status_;
+  bytes_ += chunk.size();
+  if (bytes_ > max_bytes_) {
+    status_ = absl::ResourceExhaustedError(
+        absl::StrCat(name_, ": the upload exceeds the server's limit of ", max_bytes_, " bytes"));
+    return status_;
+  }
+  if (keep_bytes_) amc_bytes_.append(chunk);
+  status_ = reader_.Feed(chunk);
+  return status_;
+}
+
+absl::StatusOr<AssembledClip> ClipAssembler::Finish() {
+  if (!status_.ok()) return status_;
+  MOTIONQ_ASSIGN_OR_RETURN(Motion motion, reader_.Finish());
+  auto features = ExtractFeatures(motion, skeleton_->parts, codebook_->codebook.features());
+  if (!features.ok()) return Annotate(features.status(), name_);
+  AssembledClip clip;
+  clip.skeleton = skeleton_;
+  clip.codebook = codebook_;
+  clip.amc_bytes = std::move(amc_bytes_);
+  clip.fps = fps_;
+  clip.frame_count = motion.frame_count();
+  clip.quantized = QuantizeFeatures(codebook_->codebook, *features);
+  clip.features = *std::move(features);
+  return clip;
+}
+
+// ---------------------------------------------------------------------------------------------
+// MotionEngine: set-up
+
+MotionEngine::MotionEngine(EngineOptions options, std::unique_ptr<storage::MotionStore> store)
+    : options_(std::move(options)), store_(std::move(store)) {}
+
+MotionEngine::~MotionEngine() = default;
+
+absl::StatusOr<std::unique_ptr<MotionEngine>> MotionEngine::Open(const EngineOptions& options) {
+  storage::StoreOptions store_options;
+  store_options.retain_raw_amc = options.retain_raw_amc;
+  auto store = storage::MotionStore::Open(options.db_path, store_options);
+  if (!store.ok()) return Annotate(store.status(), options.db_path);
+  std::unique_ptr<MotionEngine> engine(new MotionEngine(options, *std::move(store)));
+  MOTIONQ_RETURN_IF_ERROR(engine->InstallDefaultCodebookIfNeeded());
+  return engine;
+}
+
+absl::Status MotionEngine::InstallDefaultCodebookIfNeeded() {
+  std::lock_guard lock(write_mutex_);
+  auto active = store_->GetActiveCodebook();
+  if (active.ok()) {
+    auto codebook = CodebookFromBytes(active->serialized);
+    if (!codebook.ok()) {
+      return absl::DataLossError(absl::StrCat("active codebook version ", active->version,
+                                              " is unreadable: ", codebook.status().message()));
+    }
+    {
+      std::lock_guard codebook_lock(codebook_mutex_);
+      codebook_ = std::make_shared<const ActiveCodebook>(
+          ActiveCodebook{active->version, *std::move(codebook)});
+    }
+    return ReloadIndexLocked();
+  }
+  if (!absl::IsNotFound(active.status())) return active.status();
+
+  auto codebook = ReadCodebookFile(options_.default_codebook_path);
+  if (!codebook.ok()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("the database has no codebook and the default one cannot be read: ",
+                     codebook.status().message()));
+  }
+  MOTIONQ_ASSIGN_OR_RETURN(const std::int64_t version,
+                           store_->AddCodebook(CodebookToBytes(*codebook)));
+  int requantized = 0;
+  return ActivateLocked(version, *codebook, &requantized);
+}
+
+absl::Status MotionEngine::ActivateLocked(std::int64_t version, const Codebook& codebook,
+                                          int* requantized_count) {
+  std::vector<storage::ClipQuantization> quantizations;
+  MOTIONQ_RETURN_IF_ERROR(
+      store_->ForEachFeatures([&](std::int64_t clip_id, const FeatureMatrix& features) {
+        QuantizedClip quantized = QuantizeFeatures(codebook, features);
+        quantizations.push_back({clip_id, std::move(quantized.runs), quantized.histogram});
+        return absl::OkStatus();
+      }));
+  MOTIONQ_RETURN_IF_ERROR(store_->ActivateCodebook(version, quantizations));
+  {
+    std::lock_guard codebook_lock(codebook_mutex_);
+    codebook_ = std::make_shared<const ActiveCodebook>(ActiveCodebook{version, codebook});
+  }
+  *requantized_count = static_cast<int>(quantizations.size());
+  return ReloadIndexLocked();
+}
+
+absl::Status MotionEngine::ReloadIndex() {
+  std::lock_guard lock(write_mutex_);
+  return ReloadIndexLocked();
+}
+
+absl::Status MotionEngine::ReloadIndexLocked() {
+  MOTIONQ_ASSIGN_OR_RETURN(storage::ActiveIndex active, store_->LoadActiveIndex());
+  std::vector<IndexedClipInfo> clips;
+  clips.reserve(active.clips.size());
+  for (storage::IndexedClip& indexed : active.clips) {
+    clips.push_back({indexed.clip.id, std::move(indexed.clip.metadata.name),
+                     std::move(indexed.clip.metadata.label),
+                     std::move(indexed.clip.metadata.subject),
+                     std::move(indexed.clip.metadata.tags), indexed.histogram});
+  }
+  index_.Reset(active.codebook_version, std::move(clips));
+  return absl::OkStatus();
+}
+
+std::shared_ptr<const ActiveCodebook> MotionEngine::codebook() const {
+  std::lock_guard lock(codebook_mutex_);
+  return codebook_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Skeletons
+
+absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> MotionEngine::Resolve(
+    std::string_view asf_text, std::int64_t id) {
+  auto skeleton = ParseAsf(asf_text, AsfReaderOptions{.source_name = "skeleton"});
+  if (!skeleton.ok()) return skeleton.status();
+  auto parts = ResolveBodyParts(*skeleton, CmuBodyPartMap());
+  if (!parts.ok()) return Annotate(parts.status(), "skeleton");
+  auto resolved = std::make_shared<ResolvedSkeleton>();
+  resolved->id = id;
+  resolved->asf_text = std::string(asf_text);
+  resolved->skeleton = *std::move(skeleton);
+  resolved->parts = *std::move(parts);
+  return resolved;
+}
+
+absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> MotionEngine::ParseSkeleton(
+    std::string_view asf_text) {
+  if (asf_text.empty()) return absl::InvalidArgumentError("skeleton: the ASF text is empty");
+  return Resolve(asf_text, 0);
+}
+
+absl::StatusOr<SkeletonRegistration> MotionEngine::RegisterSkeleton(std::string_view asf_text) {
+  MOTIONQ_ASSIGN_OR_RETURN(auto parsed, ParseSkeleton(asf_text));
+  std::lock_guard lock(write_mutex_);
+  MOTIONQ_ASSIGN_OR_RETURN(const auto put,
+                           store_->PutSkeleton({parsed->skeleton.name, parsed->asf_text,
+                                                ChannelLayoutOf(parsed->skeleton)}));
+  auto stored = std::make_shared<ResolvedSkeleton>(*parsed);
+  stored->id = put.id;
+  {
+    std::lock_guard cache_lock(skeleton_mutex_);
+    skeletons_[put.id] = stored;
+  }
+  return SkeletonRegistration{put.id, !put.already_existed, stored->skeleton.name,
+                              stored->skeleton.channel_count()};
+}
+
+absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> MotionEngine::SkeletonById(
+    std::int64_t id) {
+  {
+    std::lock_guard lock(skeleton_mutex_);
+    if (auto it = skeletons_.find(id); it != skeletons_.end()) return it->second;
+  }
+  auto record = store_->GetSkeleton(id);
+  if (absl::IsNotFound(record.status())) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("unknown skeleton id ", id, ": register the skeleton first"));
+  }
+  if (!record.ok()) return record.status();
+  MOTIONQ_ASSIGN_OR_RETURN(auto resolved, Resolve(record->asf_text, id));
+  std::lock_guard lock(skeleton_mutex_);
+  return skeletons_.try_emplace(id, std::move(resolved)).first->second;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Clips
+
+absl::StatusOr<ClipAssembler> MotionEngine::StartClip(
+    std::shared_ptr<const ResolvedSkeleton> skeleton, std::string name, double fps,
+    bool for_storage) {
+  if (fps == 0) fps = kDefaultFps;
+  if (!std::isfinite(fps) || fps < 0 || fps > kMaxFps) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("fps must be a positive number of frames per second (at most ", kMaxFps, ")"));
+  }
+  if (name.empty()) name = "clip";
+  return ClipAssembler(std::move(skeleton), codebook(), std::move(name), fps,
+                       options_.max_upload_bytes, for_storage);
+}
+
+absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabels labels) {
+  MOTIONQ_RETURN_IF_ERROR(ValidateClipLabels(labels));
+  std::sort(labels.tags.begin(), labels.tags.end());
+
+  std::lock_guard lock(write_mutex_);
+  std::int64_t skeleton_id = clip.skeleton->id;
+  if (skeleton_id == 0) {
+    const Skeleton& skeleton = clip.skeleton->skeleton;
+    MOTIONQ_ASSIGN_OR_RETURN(
+        const auto put,
+        store_->PutSkeleton({skeleton.name, clip.skeleton->asf_text, ChannelLayoutOf(skeleton)}));
+    skeleton_id = put.id;
+  }
+  // The codebook may have been switched since the clip was featurised; the feature
+  // configuration never changes within a database, so re-quantizing is enough.
+  const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
+  if (codebook->version != clip.codebook->version) {
+    clip.quantized = QuantizeFeatures(codebook->codebook, clip.features);
+  }
+  const FeatureConfig& features = codebook->codebook.features();
+
+  storage::NewClip new_clip;
+  new_clip.metadata = {labels.name, labels.subject,   labels.label, labels.tags,
+                       clip.fps,    clip.frame_count, skeleton_id};
+  new_clip.amc_bytes = clip.amc_bytes;
+  new_clip.features = std::move(clip.features);
+  new_clip.window_seconds = features.window_seconds;
+  new_clip.stride_seconds = features.stride_seconds;
+  new_clip.quantization =
+      storage::Quantization{codebook->version, clip.quantized.runs, clip.quantized.histogram};
+  MOTIONQ_ASSIGN_OR_RETURN(const auto put, store_->PutClip(new_clip));
+
+  StoredClip stored;
+  stored.clip_id = put.id;
+  stored.created = !put.already_existed;
+  stored.skeleton_id = skeleton_id;
+  stored.codebook_version = codebook->version;
+  stored.frame_count = clip.frame_count;
+  if (put.already_existed) {
+    // Same bytes, skeleton and name: report what is stored (its own labels may differ).
+    MOTIONQ_ASSIGN_OR_RETURN(storage::Quantization existing,
+                             store_->GetQuantization(put.id, codebook->version));
+    stored.runs = std::move(existing.runs);
+    stored.histogram = existing.histogram;
+    return stored;
+  }
+  index_.Upsert(InfoOf(put.id, new_clip.metadata, clip.quantized.histogram));
+  stored.runs = std::move(clip.quantized.runs);
+  stored.histogram = clip.quantized.histogram;
+  return stored;
+}
+
+absl::StatusOr<ClipDetails> MotionEngine::GetClip(std::int64_t clip_id, bool with_runs) {
+  auto record = store_->GetClip(clip_id);
+  if (absl::IsNotFound(record.status())) {
+    return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
+  }
+  if (!record.ok()) return record.status();
+  const std::int64_t version = codebook()->version;
+  ClipDetails details;
+  details.record = *std::move(record);
+  details.codebook_version = version;
+  auto indexed = index_.Find(clip_id);
+  if (!with_runs && indexed && index_.codebook_version() == version) {
+    details.histogram = indexed->histogram;
+    return details;
+  }
+  MOTIONQ_ASSIGN_OR_RETURN(storage::Quantization quantization,
+                           store_->GetQuantization(clip_id, version));
+  details.histogram = quantization.histogram;
+  if (with_runs) details.runs = std::move(quantization.runs);
+  return details;
+}
+
+absl::StatusOr<ClipListing> MotionEngine::ListClips(const storage::ClipFilter& filter,
+                                                    std::int64_t after_id, int limit) {
+  MOTIONQ_ASSIGN_OR_RETURN(storage::ClipPage page, store_->ListClips(filter, after_id, limit));
+  const std::int64_t version = codebook()->version;
+  ClipListing listing;
+  listing.next_after_id = page.next_cursor;
+  listing.clips.reserve(page.clips.size());
+  for (storage::ClipRecord& record : page.clips) {
+    ClipDetails details;
+    details.codebook_version = version;
+    if (auto indexed = index_.Find(record.id)) {
+      details.histogram = indexed->histogram;
+    } else {
+      // Stored after the index was read, or deleted meanwhile: ask storage.
+      auto quantization = store_->GetQuantization(record.id, version);
+      if (absl::IsNotFound(quantization.status())) continue;
+      if (!quantization.ok()) return quantization.status();
+      details.histogram = quantization->histogram;
+    }
+    details.record = std::move(record);
+    listing.clips.push_back(std::move(details));
+  }
+  return listing;
+}
+
+absl::Status MotionEngine::DeleteClip(std::int64_t clip_id) {
+  std::lock_guard lock(write_mutex_);
+  const absl::Status status = store_->DeleteClip(clip_id);
+  if (absl::IsNotFound(status)) {
+    return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
+  }
+  MOTIONQ_RETURN_IF_ERROR(status);
+  index_.Remove(clip_id);
+  return absl::OkStatus();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Search
+
+absl::StatusOr<SearchResult> MotionEngine::SearchById(std::int64_t clip_id,
+                                                      const SearchParams& params) {
+  const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
+  std::optional<IndexedClipInfo> query = index_.Find(clip_id);
+  if (!query) return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
+  std::vector<SymbolRun> runs;
+  std::optional<FeatureMatrix> features;
+  if (params.rerank == Rerank::kDtwSymbols) {
+    MOTIONQ_ASSIGN_OR_RETURN(storage::Quantization quantization,
+                             store_->GetQuantization(clip_id, codebook->version));
+    runs = std::move(quantization.runs);
+  } else if (params.rerank == Rerank::kDtwFeatures) {
+    MOTIONQ_ASSIGN_OR_RETURN(features, store_->GetFeatures(clip_id));
+  }
+  std::optional<std::int64_t> exclude;
+  if (!params.include_self) exclude = clip_id;
+  MOTIONQ_ASSIGN_OR_RETURN(SearchResult result, Search(query->histogram, std::move(runs), features,
+                                                       exclude, params, codebook));
+  result.query_runs.clear();  // reported for examples only; a stored clip has GetClip
+  return result;
+}
+
+absl::StatusOr<SearchResult> MotionEngine::SearchByExample(const AssembledClip& example,
+                                                           const SearchParams& params) {
+  std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
+  if (codebook->version != example.codebook->version) {
+    // Switched while the example streamed in: quantize it the way the index now is.
+    QuantizedClip quantized = QuantizeFeatures(codebook->codebook, example.features);
+    return Search(quantized.histogram, std::move(quantized.runs), example.features, std::nullopt,
+                  params, codebook);
+  }
+  return Search(example.quantized.histogram, example.quantized.runs, example.features, std::nullopt,
+                params, codebook);
+}
+
+absl::StatusOr<SearchResult> MotionEngine::Search(
+    const Histogram& query, std::vector<SymbolRun> query_runs,
+    const std::optional<FeatureMatrix>& query_features, std::optional<std::int64_t> exclude,
+    const SearchParams& params, std::shared_ptr<const ActiveCodebook> codebook) {
+  SearchResult result;
+  result.codebook_version = codebook->version;
+  result.query_histogram = query;
+
+  IndexSearch search{query, params.k, params.metric, params.filter, exclude};
+  if (params.rerank == Rerank::kNone) {
+    for (IndexHit& hit : index_.Search(search)) {
+      result.hits.push_back({std::move(hit.clip), hit.distance, hit.distance});
+    }
+    result.query_runs = std::move(query_runs);
+    return result;
+  }
+
+  search.k = params.rerank_candidates > 0 ? std::max(params.rerank_candidates, params.k)
+                                          : std::max(4 * params.k, 50);
+  std::vector<IndexHit> candidates = index_.Search(search);
+
+  RetrievalItem query_item;
+  query_item.histogram = query;
+  if (params.rerank == Rerank::kDtwFeatures && query_features) {
+    query_item.features = codebook->codebook.Normalise(*query_features);
+  }
+  if (params.rerank == Rerank::kDtwSymbols) query_item.symbols = RunLengthDecode(query_runs);
+
+  std::unordered_map<std::int64_t, RetrievalItem> items;
+  std::unordered_map<std::int64_t, const IndexHit*> candidate_of;
+  std::vector<Neighbor> neighbors;
+  for (const IndexHit& candidate : candidates) {
+    const std::int64_t id = candidate.clip.clip_id;
+    RetrievalItem item;
+    item.histogram = candidate.clip.histogram;
+    if (params.rerank == Rerank::kDtwFeatures) {
+      auto features = store_->GetFeatures(id);
+      if (absl::IsNotFound(features.status())) continue;  // deleted meanwhile
+      if (!features.ok()) return features.status();
+      item.features = codebook->codebook.Normalise(*features);
+    } else {
+      auto quantization = store_->GetQuantization(id, codebook->version);
+      if (absl::IsNotFound(quantization.status())) continue;
+      if (!quantization.ok()) return quantization.status();
+      item.symbols = RunLengthDecode(quantization->runs);
+    }
+    items.emplace(id, std::move(item));
+    candidate_of.emplace(id, &candidate);
+    neighbors.push_back({id, candidate.distance});
+  }
+  const auto lookup = [&items](std::int64_t id) -> const RetrievalItem* {
+    auto it = items.find(id);
+    return it == items.end() ? nullptr : &it->second;
+  };
+  for (const Neighbor& neighbor :
+       RerankByDtw(query_item, neighbors, lookup, params.k, params.rerank, DtwOptions{})) {
+    const IndexHit& candidate = *candidate_of.at(neighbor.id);
+    result.hits.push_back({candidate.clip, neighbor.distance, candidate.distance});
+  }
+  result.query_runs = std::move(query_runs);
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Admin
+
+absl::StatusOr<TrainResult> MotionEngine::TrainCodebook(const TrainParams& params) {
+  const std::shared_ptr<const ActiveCodebook> current = codebook();
+  std::vector<FeatureMatrix> training;
+  const bool everything =
+      !params.filter.label && !params.filter.subject && params.filter.tags.empty();
+  if (everything) {
+    MOTIONQ_RETURN_IF_ERROR(
+        store_->ForEachFeatures([&training](std::int64_t, const FeatureMatrix& features) {
+          training.push_back(features);
+          return absl::OkStatus();
+        }));
+  } else {
+    std::int64_t after_id = 0;
+    do {
+      MOTIONQ_ASSIGN_OR_RETURN(storage::ClipPage page,
+                               store_->ListClips(params.filter, after_id, 1000));
+      for (const storage::ClipRecord& record : page.clips) {
+        auto features = store_->GetFeatures(record.id);
+        if (absl::IsNotFound(features.status())) continue;
+        if (!features.ok()) return features.status();
+        training.push_back(*std::move(features));
+      }
+      after_id = page.next_cursor;
+    } while (after_id != 0);
+  }
+  if (training.empty()) {
+    return absl::FailedPreconditionError("no stored clip matches the training filter");
+  }
+
+  TrainingOptions options;
+  options.features = current->codebook.features();
+  options.normalisation = current->codebook.normalisation().kind;
+  options.covariance = current->codebook.covariance();
+  if (params.seed != 0) options.seed = params.seed;
+  if (params.restarts > 0) options.restarts = params.restarts;
+  if (params.max_iterations > 0) options.em_iterations = params.max_iterations;
+  auto trained = Codebook::Train(training, options);
+  if (absl::IsInvalidArgument(trained.status())) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "cannot train a codebook on the selected clips: ", trained.status().message()));
+  }
+  if (!trained.ok()) return trained.status();
+
+  TrainResult result;
+  result.training_clip_count = static_cast<int>(training.size());
+  for (const FeatureMatrix& features : training) result.training_window_count += features.rows();
+  result.log_likelihood = trained->summary().log_likelihood;
+
+  std::lock_guard lock(write_mutex_);
+  MOTIONQ_ASSIGN_OR_RETURN(result.codebook_version, store_->AddCodebook(CodebookToBytes(*trained)));
+  MOTIONQ_RETURN_IF_ERROR(
+      ActivateLocked(result.codebook_version, *trained, &result.requantized_clip_count));
+  return result;
+}
+
+absl::StatusOr<EngineStats> MotionEngine::GetStats() {
+  EngineStats stats;
+  MOTIONQ_ASSIGN_OR_RETURN(stats.store, store_->GetStats());
+  stats.database_bytes =
+      FileSizeOrZero(options_.db_path) + FileSizeOrZero(options_.db_path + "-wal");
+  stats.codebook = codebook();
+  return stats;
+}
+
+}  // namespace motionq::server

@@ -1,0 +1,262 @@
+// MotionEngine: what the gRPC services do, without gRPC. It owns the motion database
+// (storage::MotionStore), the active codebook, the in-memory histogram index and a cache of
+// parsed skeletons, and keeps the three consistent.
+//
+// Ingest is two-phase so that a rejected upload changes nothing: ClipAssembler parses and
+// featurises the whole clip in memory first (any error is returned before storage is touched),
+// then StoreClip quantizes it and writes it in one storage transaction and updates the index
+// after the commit. Writes (StoreClip, DeleteClip, RegisterSkeleton, codebook switches) are
+// serialised by one writer mutex held across "database write + index update", so the index
+// changes in the same order as the database. Reads (searches, GetClip, ListClips, GetStats) take
+// no writer lock and run concurrently with everything.
+//
+// Error codes: INVALID_ARGUMENT (bad skeleton, clip or request; the reader's "<name>:<line>:
+// reason" message is kept), FAILED_PRECONDITION (unknown skeleton id; too little data to train),
+// NOT_FOUND (unknown clip), RESOURCE_EXHAUSTED (upload over the byte limit), and the storage
+// layer's codes for database trouble.
+//
+// Thread safety: every public method may be called from any number of threads.
+#ifndef MOTIONQ_SERVER_MOTION_ENGINE_H_
+#define MOTIONQ_SERVER_MOTION_ENGINE_H_
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/amc_reader.h"
+#include "core/body_parts.h"
+#include "core/codebook.h"
+#include "core/histogram_distance.h"
+#include "core/quantization.h"
+#include "core/retrieval.h"
+#include "core/skeleton.h"
+#include "server/histogram_index.h"
+#include "storage/motion_store.h"
+
+namespace motionq::server {
+
+struct EngineOptions {
+  std::string db_path;
+  // Codebook installed as version 1 (and made active) when the database has no active one.
+  std::string default_codebook_path;
+  bool retain_raw_amc = true;
+  // Largest AMC upload in bytes.
+  std::size_t max_upload_bytes = std::size_t{64} << 20;
+};
+
+// A parsed skeleton with its body-part columns. `id` is 0 for a skeleton that came inline with
+// a request and is not (yet) stored; then `asf_text` holds its source.
+struct ResolvedSkeleton {
+  std::int64_t id = 0;
+  std::string asf_text;
+  Skeleton skeleton;
+  BodyPartChannels parts;
+};
+
+struct ActiveCodebook {
+  std::int64_t version = 0;
+  Codebook codebook;
+};
+
+// A clip parsed and featurised in memory, not stored.
+struct AssembledClip {
+  std::shared_ptr<const ResolvedSkeleton> skeleton;
+  std::shared_ptr<const ActiveCodebook> codebook;  // whose FeatureConfig made `features`
+  std::string amc_bytes;                           // empty unless kept for storage
+  double fps = 0;
+  int frame_count = 0;
+  FeatureMatrix features;
+  QuantizedClip quantized;  // under `codebook`
+};
+
+class MotionEngine;
+
+// Receives one clip's AMC text in chunks. Not thread-safe; one per upload.
+class ClipAssembler {
+ public:
+  // Feed the chunks, then Finish. Errors are sticky.
+  absl::Status Feed(std::string_view chunk);
+  absl::StatusOr<AssembledClip> Finish();
+
+ private:
+  friend class MotionEngine;
+  ClipAssembler(std::shared_ptr<const ResolvedSkeleton> skeleton,
+                std::shared_ptr<const ActiveCodebook> codebook, std::string name, double fps,
+                std::size_t max_bytes, bool keep_bytes);
+
+  std::shared_ptr<const ResolvedSkeleton> skeleton_;
+  std::shared_ptr<const ActiveCodebook> codebook_;
+  std::string name_;
+  double fps_;
+  std::size_t max_bytes_;
+  bool keep_bytes_;
+  std::size_t bytes_ = 0;
+  std::string amc_bytes_;
+  AmcReader reader_;
+  absl::Status status_;
+};
+
+struct SkeletonRegistration {
+  std::int64_t id = 0;
+  bool created = false;
+  std::string name;
+  int channel_count = 0;
+};
+
+struct ClipLabels {
+  std::string name;
+  std::string label;
+  std::string subject;
+  Tags tags;
+};
+
+// INVALID_ARGUMENT unless the name is non-empty and at most 256 bytes and the tag keys are
+// non-empty and distinct.
+absl::Status ValidateClipLabels(const ClipLabels& labels);
+
+struct StoredClip {
+  std::int64_t clip_id = 0;
+  bool created = false;
+  std::int64_t skeleton_id = 0;
+  std::int64_t codebook_version = 0;
+  int frame_count = 0;
+  std::vector<SymbolRun> runs;
+  Histogram histogram{};
+};
+
+struct ClipDetails {
+  storage::ClipRecord record;
+  std::int64_t codebook_version = 0;
+  std::vector<SymbolRun> runs;
+  Histogram histogram{};
+};
+
+struct ClipListing {
+  std::vector<ClipDetails> clips;  // without runs
+  std::int64_t next_after_id = 0;  // 0 = last page
+};
+
+struct SearchParams {
+  int k = 10;
+  HistogramMetric metric = HistogramMetric::kChiSquare;
+  Rerank rerank = Rerank::kNone;
+  int rerank_candidates = 0;  // 0 = max(4k, 50)
+  IndexFilter filter;
+  bool include_self = false;  // SearchById only
+};
+
+struct SearchHitResult {
+  IndexedClipInfo clip;
+  double distance = 0;            // histogram distance, or DTW cost when re-ranked
+  double histogram_distance = 0;  // always the histogram distance
+};
+
+struct SearchResult {
+  std::int64_t codebook_version = 0;
+  Histogram query_histogram{};
+  std::vector<SymbolRun> query_runs;
+  std::vector<SearchHitResult> hits;
+};
+
+struct TrainParams {
+  storage::ClipFilter filter;  // which clips train; all are re-quantized
+  std::uint64_t seed = 0;      // 0 = library default
+  int restarts = 0;            // 0 = library default
+  int max_iterations = 0;      // 0 = library default
+};
+
+struct TrainResult {
+  std::int64_t codebook_version = 0;
+  int training_clip_count = 0;
+  std::int64_t training_window_count = 0;
+  int requantized_clip_count = 0;
+  double log_likelihood = 0;
+};
+
+struct EngineStats {
+  storage::StoreStats store;
+  std::int64_t database_bytes = 0;  // main file + write-ahead log
+  std::shared_ptr<const ActiveCodebook> codebook;
+};
+
+class MotionEngine {
+ public:
+  // Opens the database, installs the default codebook if none is active, and loads the index.
+  static absl::StatusOr<std::unique_ptr<MotionEngine>> Open(const EngineOptions& options);
+  ~MotionEngine();
+
+  absl::StatusOr<SkeletonRegistration> RegisterSkeleton(std::string_view asf_text);
+  // FAILED_PRECONDITION for an unknown id.
+  absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> SkeletonById(std::int64_t id);
+  // Parses without storing.
+  absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> ParseSkeleton(std::string_view asf_text);
+
+  // `name` appears in error messages; fps <= 0 means 120. Keeps the bytes only when
+  // `for_storage` (uploads), not for examples.
+  absl::StatusOr<ClipAssembler> StartClip(std::shared_ptr<const ResolvedSkeleton> skeleton,
+                                          std::string name, double fps, bool for_storage);
+
+  absl::StatusOr<StoredClip> StoreClip(AssembledClip clip, ClipLabels labels);
+  absl::StatusOr<ClipDetails> GetClip(std::int64_t clip_id, bool with_runs);
+  absl::StatusOr<ClipListing> ListClips(const storage::ClipFilter& filter, std::int64_t after_id,
+                                        int limit);
+  absl::Status DeleteClip(std::int64_t clip_id);
+
+  absl::StatusOr<SearchResult> SearchById(std::int64_t clip_id, const SearchParams& params);
+  absl::StatusOr<SearchResult> SearchByExample(const AssembledClip& example,
+                                               const SearchParams& params);
+
+  absl::StatusOr<TrainResult> TrainCodebook(const TrainParams& params);
+  absl::StatusOr<EngineStats> GetStats();
+
+  std::shared_ptr<const ActiveCodebook> codebook() const;
+  const SharedHistogramIndex& index() const { return index_; }
+  std::size_t max_upload_bytes() const { return options_.max_upload_bytes; }
+  // The storage layer, for tools and benchmarks that bulk-load the database directly; the
+  // index does not see such writes until ReloadIndex.
+  storage::MotionStore& store() { return *store_; }
+  absl::Status ReloadIndex();
+
+ private:
+  MotionEngine(EngineOptions options, std::unique_ptr<storage::MotionStore> store);
+
+  absl::Status InstallDefaultCodebookIfNeeded();
+  // Re-quantizes every clip with `codebook`, activates `version` and reloads the index. Caller
+  // holds write_mutex_.
+  absl::Status ActivateLocked(std::int64_t version, const Codebook& codebook,
+                              int* requantized_count);
+  absl::Status ReloadIndexLocked();
+  absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> Resolve(std::string_view asf_text,
+                                                                  std::int64_t id);
+  absl::StatusOr<SearchResult> Search(const Histogram& query, std::vector<SymbolRun> query_runs,
+                                      const std::optional<FeatureMatrix>& query_features,
+                                      std::optional<std::int64_t> exclude,
+                                      const SearchParams& params,
+                                      std::shared_ptr<const ActiveCodebook> codebook);
+
+  const EngineOptions options_;
+  std::unique_ptr<storage::MotionStore> store_;
+  SharedHistogramIndex index_;
+
+  mutable std::mutex codebook_mutex_;  // guards codebook_ (the pointer, not the object)
+  std::shared_ptr<const ActiveCodebook> codebook_;
+
+  std::mutex skeleton_mutex_;  // guards skeletons_
+  std::unordered_map<std::int64_t, std::shared_ptr<const ResolvedSkeleton>> skeletons_;
+
+  std::mutex write_mutex_;  // serialises database writes with their index updates
+};
+
+// "root:tx,ty,tz,rx,ry,rz;lowerback:rx,ry,rz;..." as storage records it.
+std::string ChannelLayoutOf(const Skeleton& skeleton);
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_MOTION_ENGINE_H_

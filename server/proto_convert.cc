@@ -1,0 +1,181 @@
+#include "server/proto_convert.h"
+
+#include <algorithm>
+#include <charconv>
+
+#include "absl/strings/str_cat.h"
+#include "google/protobuf/util/time_util.h"
+
+namespace motionq::server {
+namespace {
+
+constexpr int kDefaultTopK = 10;
+constexpr int kMaxTopK = 1000;
+
+}  // namespace
+
+void ToProto(const Histogram& histogram, v1::Histogram* proto) {
+  proto->mutable_bins()->Assign(histogram.begin(), histogram.end());
+}
+
+void ToProto(std::span<const SymbolRun> runs,
+             google::protobuf::RepeatedPtrField<v1::SymbolRun>* proto) {
+  proto->Reserve(static_cast<int>(runs.size()));
+  for (const SymbolRun& run : runs) {
+    v1::SymbolRun* out = proto->Add();
+    out->set_symbol(static_cast<v1::Symbol>(run.symbol));
+    out->set_length(run.length);
+  }
+}
+
+void ToProto(const ClipDetails& clip, v1::ClipSummary* proto) {
+  const storage::ClipRecord& record = clip.record;
+  proto->set_clip_id(record.id);
+  proto->set_name(record.metadata.name);
+  proto->set_label(record.metadata.label);
+  proto->set_subject(record.metadata.subject);
+  for (const auto& [key, value] : record.metadata.tags) {
+    v1::Tag* tag = proto->add_tags();
+    tag->set_key(key);
+    tag->set_value(value);
+  }
+  proto->set_fps(record.metadata.fps);
+  proto->set_frame_count(static_cast<std::uint32_t>(record.metadata.frame_count));
+  proto->set_skeleton_id(record.metadata.skeleton_id);
+  *proto->mutable_created_at() =
+      google::protobuf::util::TimeUtil::MillisecondsToTimestamp(record.created_at_unix_ms);
+  proto->set_codebook_version(clip.codebook_version);
+  ToProto(clip.histogram, proto->mutable_histogram());
+  proto->set_window_count(static_cast<std::uint32_t>(record.window_count));
+}
+
+void ToProto(const SearchResult& result, const SearchParams& params, v1::SearchResponse* proto) {
+  proto->mutable_hits()->Reserve(static_cast<int>(result.hits.size()));
+  for (const SearchHitResult& hit : result.hits) {
+    v1::SearchHit* out = proto->add_hits();
+    out->set_clip_id(hit.clip.clip_id);
+    out->set_name(hit.clip.name);
+    out->set_label(hit.clip.label);
+    out->set_distance(hit.distance);
+    out->set_histogram_distance(hit.histogram_distance);
+    ToProto(hit.clip.histogram, out->mutable_histogram());
+  }
+  ToProto(result.query_histogram, proto->mutable_query_histogram());
+  proto->set_metric(MetricToProto(params.metric));
+  proto->set_rerank(RerankToProto(params.rerank));
+  proto->set_codebook_version(result.codebook_version);
+  ToProto(result.query_runs, proto->mutable_query_symbols());
+}
+
+Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
+  Tags out;
+  out.reserve(tags.size());
+  for (const v1::Tag& tag : tags) out.emplace_back(tag.key(), tag.value());
+  return out;
+}
+
+storage::ClipFilter StorageFilterFromProto(const v1::ClipFilter& filter) {
+  storage::ClipFilter out;
+  if (!filter.label().empty()) out.label = filter.label();
+  if (!filter.subject().empty()) out.subject = filter.subject();
+  out.tags = TagsFromProto(filter.tags());
+  return out;
+}
+
+IndexFilter IndexFilterFromProto(const v1::ClipFilter& filter) {
+  IndexFilter out;
+  if (!filter.label().empty()) out.label = filter.label();
+  if (!filter.subject().empty()) out.subject = filter.subject();
+  out.tags = TagsFromProto(filter.tags());
+  return out;
+}
+
+absl::StatusOr<HistogramMetric> MetricFromProto(v1::Metric metric) {
+  switch (metric) {
+    case v1::METRIC_UNSPECIFIED:
+    case v1::METRIC_CHI_SQUARE:
+      return HistogramMetric::kChiSquare;
+    case v1::METRIC_L1:
+      return HistogramMetric::kL1;
+    case v1::METRIC_L2:
+      return HistogramMetric::kL2;
+    case v1::METRIC_INTERSECTION:
+      return HistogramMetric::kIntersection;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat("unknown metric ", static_cast<int>(metric)));
+  }
+}
+
+v1::Metric MetricToProto(HistogramMetric metric) {
+  switch (metric) {
+    case HistogramMetric::kL1:
+      return v1::METRIC_L1;
+    case HistogramMetric::kL2:
+      return v1::METRIC_L2;
+    case HistogramMetric::kChiSquare:
+      return v1::METRIC_CHI_SQUARE;
+    case HistogramMetric::kIntersection:
+      return v1::METRIC_INTERSECTION;
+  }
+  return v1::METRIC_UNSPECIFIED;
+}
+
+absl::StatusOr<Rerank> RerankFromProto(v1::Rerank rerank) {
+  switch (rerank) {
+    case v1::RERANK_UNSPECIFIED:
+    case v1::RERANK_NONE:
+      return Rerank::kNone;
+    case v1::RERANK_DTW_FEATURES:
+      return Rerank::kDtwFeatures;
+    case v1::RERANK_DTW_SYMBOLS:
+      return Rerank::kDtwSymbols;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat("unknown rerank ", static_cast<int>(rerank)));
+  }
+}
+
+v1::Rerank RerankToProto(Rerank rerank) {
+  switch (rerank) {
+    case Rerank::kNone:
+      return v1::RERANK_NONE;
+    case Rerank::kDtwFeatures:
+      return v1::RERANK_DTW_FEATURES;
+    case Rerank::kDtwSymbols:
+      return v1::RERANK_DTW_SYMBOLS;
+  }
+  return v1::RERANK_UNSPECIFIED;
+}
+
+absl::StatusOr<SearchParams> SearchParamsFromProto(const v1::SearchOptions& options) {
+  SearchParams params;
+  params.k = options.top_k() == 0
+                 ? kDefaultTopK
+                 : static_cast<int>(std::min<std::uint32_t>(options.top_k(), kMaxTopK));
+  auto metric = MetricFromProto(options.metric());
+  if (!metric.ok()) return metric.status();
+  params.metric = *metric;
+  auto rerank = RerankFromProto(options.rerank());
+  if (!rerank.ok()) return rerank.status();
+  params.rerank = *rerank;
+  params.rerank_candidates =
+      static_cast<int>(std::min<std::uint32_t>(options.rerank_candidates(), kMaxTopK));
+  params.filter = IndexFilterFromProto(options.filter());
+  params.include_self = options.include_self();
+  return params;
+}
+
+std::string PageTokenOf(std::int64_t after_id) {
+  return after_id == 0 ? std::string() : absl::StrCat(after_id);
+}
+
+absl::StatusOr<std::int64_t> AfterIdOfPageToken(const std::string& token) {
+  if (token.empty()) return 0;
+  std::int64_t after_id = 0;
+  const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), after_id);
+  if (error != std::errc() || end != token.data() + token.size() || after_id <= 0) {
+    return absl::InvalidArgumentError("page_token is not a token this server issued");
+  }
+  return after_id;
+}
+
+}  // namespace motionq::server

@@ -1,0 +1,48 @@
+// Conversions between the motionq.v1 messages and the engine's and core's value types.
+//
+// Request-side conversions validate: an out-of-range enum or a malformed page token is an
+// INVALID_ARGUMENT naming the field. Pure functions, thread-safe.
+#ifndef MOTIONQ_SERVER_PROTO_CONVERT_H_
+#define MOTIONQ_SERVER_PROTO_CONVERT_H_
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "core/histogram_distance.h"
+#include "core/retrieval.h"
+#include "core/symbol.h"
+#include "motionq/v1/common.pb.h"
+#include "motionq/v1/query.pb.h"
+#include "server/histogram_index.h"
+#include "server/motion_engine.h"
+#include "storage/motion_store.h"
+
+namespace motionq::server {
+
+void ToProto(const Histogram& histogram, v1::Histogram* proto);
+void ToProto(std::span<const SymbolRun> runs,
+             google::protobuf::RepeatedPtrField<v1::SymbolRun>* proto);
+void ToProto(const ClipDetails& clip, v1::ClipSummary* proto);
+void ToProto(const SearchResult& result, const SearchParams& params, v1::SearchResponse* proto);
+
+Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags);
+storage::ClipFilter StorageFilterFromProto(const v1::ClipFilter& filter);
+IndexFilter IndexFilterFromProto(const v1::ClipFilter& filter);
+
+absl::StatusOr<HistogramMetric> MetricFromProto(v1::Metric metric);
+v1::Metric MetricToProto(HistogramMetric metric);
+absl::StatusOr<Rerank> RerankFromProto(v1::Rerank rerank);
+v1::Rerank RerankToProto(Rerank rerank);
+
+// Defaults and caps applied: top_k 0 -> 10, at most 1000.
+absl::StatusOr<SearchParams> SearchParamsFromProto(const v1::SearchOptions& options);
+
+// Page tokens are the decimal id of the last clip of the previous page; "" is the start.
+std::string PageTokenOf(std::int64_t after_id);
+absl::StatusOr<std::int64_t> AfterIdOfPageToken(const std::string& token);
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_PROTO_CONVERT_H_

@@ -1,0 +1,40 @@
+#include "server/query_service.h"
+
+#include "server/grpc_status.h"
+#include "server/internal/clip_stream.h"
+#include "server/proto_convert.h"
+
+namespace motionq::server {
+
+grpc::Status QueryServiceImpl::SearchById(grpc::ServerContext* context,
+                                          const v1::SearchByIdRequest* request,
+                                          v1::SearchResponse* response) {
+  auto params = SearchParamsFromProto(request->options());
+  if (!params.ok()) return ToGrpcStatus(params.status());
+  auto result = engine_.SearchById(request->clip_id(), *params);
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  ToProto(*result, *params, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status QueryServiceImpl::SearchByExample(
+    grpc::ServerContext* context, grpc::ServerReader<v1::SearchByExampleRequest>* stream,
+    v1::SearchResponse* response) {
+  v1::ExampleMetadata metadata;
+  SearchParams params;
+  const auto check_options = [&params](const v1::ExampleMetadata& metadata) {
+    auto parsed = SearchParamsFromProto(metadata.options());
+    if (!parsed.ok()) return parsed.status();
+    params = *std::move(parsed);
+    return absl::OkStatus();
+  };
+  auto example = internal::ReceiveClip<v1::SearchByExampleRequest>(
+      context, stream, engine_, /*for_storage=*/false, &metadata, check_options);
+  if (!example.ok()) return ToGrpcStatus(example.status());
+  auto result = engine_.SearchByExample(*example, params);
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  ToProto(*result, params, response);
+  return grpc::Status::OK;
+}
+
+}  // namespace motionq::server

@@ -1,0 +1,82 @@
+#include "server/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+#include <spdlog/spdlog.h>
+
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/status.h"
+
+namespace motionq::server {
+namespace {
+
+// Upload chunks and inline ASF text travel in single messages; 16 MiB leaves room for both.
+constexpr int kMaxMessageBytes = 16 << 20;
+
+std::string HostOf(const std::string& listen) {
+  const auto colon = listen.rfind(':');
+  return colon == std::string::npos ? listen : listen.substr(0, colon);
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const ServerOptions& options) {
+  std::unique_ptr<MotionqServer> server(new MotionqServer());
+  MOTIONQ_ASSIGN_OR_RETURN(server->engine_, MotionEngine::Open(options.engine));
+  server->ingest_ = std::make_unique<IngestServiceImpl>(server->engine_.get());
+  server->query_ = std::make_unique<QueryServiceImpl>(server->engine_.get());
+  server->admin_ = std::make_unique<AdminServiceImpl>(server->engine_.get());
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &server->port_);
+  builder.RegisterService(server->ingest_.get());
+  builder.RegisterService(server->query_.get());
+  builder.RegisterService(server->admin_.get());
+  builder.SetMaxReceiveMessageSize(kMaxMessageBytes);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
+
+  server->server_ = builder.BuildAndStart();
+  if (!server->server_ || server->port_ == 0) {
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen));
+  }
+  server->host_ = HostOf(options.listen);
+  if (grpc::HealthCheckServiceInterface* health = server->server_->GetHealthCheckService()) {
+    for (const char* service :
+         {"motionq.v1.IngestService", "motionq.v1.QueryService", "motionq.v1.AdminService"}) {
+      health->SetServingStatus(service, true);
+    }
+  }
+  spdlog::info("listening on {}", server->address());
+  return server;
+}
+
+MotionqServer::~MotionqServer() {
+  if (server_) {
+    Shutdown(std::chrono::milliseconds(0));
+    server_->Wait();
+  }
+}
+
+std::string MotionqServer::address() const { return absl::StrCat(host_, ":", port_); }
+
+void MotionqServer::Shutdown(std::chrono::milliseconds grace) {
+  std::call_once(shutdown_once_, [&] {
+    if (grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService()) {
+      health->SetServingStatus(false);
+    }
+    server_->Shutdown(std::chrono::system_clock::now() + grace);
+  });
+}
+
+void MotionqServer::Wait() { server_->Wait(); }
+
+}  // namespace motionq::server

@@ -1,0 +1,66 @@
+// MotionqServer: the motionq gRPC server, with the ingest, query and admin services, standard
+// health checking (grpc.health.v1) and server reflection, and one log line per RPC.
+//
+// Start opens the database (installing the default codebook on an empty one) before it binds
+// the port, so a server that is listening is ready to answer. Shutdown stops accepting calls,
+// lets in-flight ones finish until the grace period ends (then cancels them) and reports
+// NOT_SERVING on the health service; the database is closed when the server is destroyed.
+//
+// Thread safety: Shutdown may be called from any thread (once or more); Wait blocks until the
+// server has shut down.
+#ifndef MOTIONQ_SERVER_SERVER_H_
+#define MOTIONQ_SERVER_SERVER_H_
+
+#include <grpcpp/server.h>
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "server/admin_service.h"
+#include "server/ingest_service.h"
+#include "server/motion_engine.h"
+#include "server/query_service.h"
+#include "server/rpc_log.h"
+
+namespace motionq::server {
+
+struct ServerOptions {
+  // host:port; port 0 lets the OS choose (see MotionqServer::port).
+  std::string listen = "127.0.0.1:50051";
+  EngineOptions engine;
+};
+
+class MotionqServer {
+ public:
+  static absl::StatusOr<std::unique_ptr<MotionqServer>> Start(const ServerOptions& options);
+  ~MotionqServer();
+
+  // The port actually bound.
+  int port() const { return port_; }
+  // host:port with the bound port, for clients.
+  std::string address() const;
+
+  void Shutdown(std::chrono::milliseconds grace);
+  void Wait();
+
+  MotionEngine& engine() { return *engine_; }
+
+ private:
+  MotionqServer() = default;
+
+  std::string host_;
+  int port_ = 0;
+  std::unique_ptr<MotionEngine> engine_;
+  std::unique_ptr<IngestServiceImpl> ingest_;
+  std::unique_ptr<QueryServiceImpl> query_;
+  std::unique_ptr<AdminServiceImpl> admin_;
+  std::unique_ptr<grpc::Server> server_;
+  std::once_flag shutdown_once_;
+};
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_SERVER_H_
