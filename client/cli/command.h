@@ -33,8 +33,8 @@ struct CommandContext {
 
 struct Command {
   std::string name;
-  std::string usage;    // after "motionq ", e.g. "get ID"
   std::string brief;    // one line for the command list
+  std::string usage;    // after "motionq ", e.g. "get ID"
   std::string summary;  // one paragraph for the command's --help
   std::vector<FlagSpec> flags;
   // Deadline when --deadline is not given.
