@@ -135,7 +135,7 @@ void BM_IngestClip(benchmark::State& state) {
 }
 BENCHMARK(BM_IngestClip)
     ->ArgNames({"retain", "zlib"})
-    ->Args({0, 6})
+    ->Args({0, 1})  // the level is unused without retention
     ->Args({1, 1})
     ->Args({1, 6})
     ->Unit(benchmark::kMillisecond)
