@@ -1,0 +1,101 @@
+#include "core/knn.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+namespace motionq {
+namespace {
+
+Histogram RandomHistogram(std::mt19937_64& rng) {
+  Histogram h;
+  double total = 0;
+  for (double& bin : h) {
+    // Some empty bins, as real clips have.
+    bin = rng() % 3 == 0 ? 0.0 : std::uniform_real_distribution<double>(0, 1)(rng);
+    total += bin;
+  }
+  if (total == 0) h[0] = total = 1;
+  for (double& bin : h) bin /= total;
+  return h;
+}
+
+// Sorts every stored histogram by (distance, id), computed in double from the stored floats.
+std::vector<Neighbor> BruteForce(const std::vector<std::pair<std::int64_t, Histogram>>& items,
+                                 const Histogram& query, int k, HistogramMetric metric) {
+  std::vector<Neighbor> all;
+  for (const auto& [id, h] : items) {
+    Histogram stored;
+    for (int b = 0; b < kSymbolCount; ++b) stored[b] = static_cast<float>(h[b]);
+    Histogram q;
+    for (int b = 0; b < kSymbolCount; ++b) q[b] = static_cast<float>(query[b]);
+    all.push_back({id, HistogramDistance(stored, q, metric)});
+  }
+  std::sort(all.begin(), all.end(), [](const Neighbor& a, const Neighbor& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);
+  });
+  all.resize(std::min<size_t>(all.size(), k));
+  return all;
+}
+
+TEST(KnnTest, EqualsBruteForceForEveryMetric) {
+  std::mt19937_64 rng(17);
+  HistogramIndex index;
+  std::vector<std::pair<std::int64_t, Histogram>> items;
+  for (int i = 0; i < 2000; ++i) {
+    const std::int64_t id = static_cast<std::int64_t>(rng() % 1000000);
+    if (index.Contains(id)) continue;
+    items.push_back({id, RandomHistogram(rng)});
+    ASSERT_TRUE(index.Add(id, items.back().second).ok());
+  }
+  for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
+                                 HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
+    for (int q = 0; q < 20; ++q) {
+      const Histogram query = RandomHistogram(rng);
+      const std::vector<Neighbor> got = index.Search(query, 10, metric);
+      const std::vector<Neighbor> want = BruteForce(items, query, 10, metric);
+      ASSERT_EQ(got.size(), want.size());
+      for (size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].id, want[i].id) << HistogramMetricName(metric) << " rank " << i;
+        EXPECT_NEAR(got[i].distance, want[i].distance, 1e-5);
+      }
+    }
+  }
+}
+
+TEST(KnnTest, TiesAreBrokenBySmallerId) {
+  HistogramIndex index;
+  const Histogram same = {0.25, 0.25, 0.25, 0.25, 0, 0, 0, 0};
+  for (std::int64_t id : {50, 7, 300, 12}) ASSERT_TRUE(index.Add(id, same).ok());
+  ASSERT_TRUE(index.Add(1, {1, 0, 0, 0, 0, 0, 0, 0}).ok());
+  const std::vector<Neighbor> got = index.Search(same, 3, HistogramMetric::kChiSquare);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0].id, 7);
+  EXPECT_EQ(got[1].id, 12);
+  EXPECT_EQ(got[2].id, 50);
+  EXPECT_EQ(got[0].distance, 0.0);
+}
+
+TEST(KnnTest, ExcludeRemoveAndSmallK) {
+  HistogramIndex index;
+  ASSERT_TRUE(index.Add(1, {1, 0, 0, 0, 0, 0, 0, 0}).ok());
+  ASSERT_TRUE(index.Add(2, {0.9, 0.1, 0, 0, 0, 0, 0, 0}).ok());
+  ASSERT_TRUE(index.Add(3, {0, 1, 0, 0, 0, 0, 0, 0}).ok());
+  EXPECT_EQ(index.Add(2, {}).code(), absl::StatusCode::kAlreadyExists);
+  const Histogram query = {1, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(index.Search(query, 1, HistogramMetric::kL1, 1)[0].id, 2);
+  EXPECT_TRUE(index.Search(query, 0, HistogramMetric::kL1).empty());
+  EXPECT_EQ(index.Search(query, 10, HistogramMetric::kL1).size(), 3u);
+  ASSERT_TRUE(index.Remove(1).ok());
+  EXPECT_EQ(index.Remove(1).code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(index.size(), 2u);
+  const std::vector<Neighbor> after = index.Search(query, 10, HistogramMetric::kL1);
+  ASSERT_EQ(after.size(), 2u);
+  EXPECT_EQ(after[0].id, 2);
+  EXPECT_EQ(after[1].id, 3);
+  EXPECT_NEAR(after[1].distance, 2.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace motionq
