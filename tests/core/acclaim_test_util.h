@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -125,6 +126,29 @@ inline int LineOf(std::string_view text, std::string_view needle) {
   int line = 1;
   for (std::size_t i = 0; i < at; ++i) line += text[i] == '\n';
   return line;
+}
+
+// `text` after `edits` random single-byte edits (overwrite, insert or delete), with bytes
+// biased towards the characters that matter to the Acclaim grammar.
+inline std::string Mutate(std::string text, std::mt19937& random, int edits) {
+  static constexpr char kInteresting[] = "0123456789 .-+e\n\r#:(),\0\xff";
+  std::uniform_int_distribution<int> kind(0, 2), byte(0, 255);
+  std::uniform_int_distribution<std::size_t> pick(0, sizeof(kInteresting) - 2);
+  for (int i = 0; i < edits && !text.empty(); ++i) {
+    const std::size_t at = std::uniform_int_distribution<std::size_t>(0, text.size() - 1)(random);
+    const char c = kind(random) == 0 ? static_cast<char>(byte(random)) : kInteresting[pick(random)];
+    switch (kind(random)) {
+      case 0:
+        text[at] = c;
+        break;
+      case 1:
+        text.insert(text.begin() + static_cast<std::ptrdiff_t>(at), c);
+        break;
+      default:
+        text.erase(at, 1);
+    }
+  }
+  return text;
 }
 
 // Expects `status` to have `code` and a message starting "<source>:<line>: " and containing

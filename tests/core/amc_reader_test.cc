@@ -18,6 +18,7 @@ using ::motionq::testing::CountBareIntegerLines;
 using ::motionq::testing::ExpectErrorAt;
 using ::motionq::testing::kTinyAsf;
 using ::motionq::testing::LineOf;
+using ::motionq::testing::Mutate;
 using ::motionq::testing::ReadFileOrDie;
 using ::motionq::testing::ReplaceOnce;
 using ::motionq::testing::ShippedClip;
@@ -290,6 +291,27 @@ TEST(AmcReaderTest, RejectsRandomBinary) {
   for (char& c : garbage) c = static_cast<char>(random());
   absl::StatusOr<Motion> motion = Parse(garbage);
   EXPECT_EQ(motion.status().code(), absl::StatusCode::kInvalidArgument) << motion.status();
+}
+
+TEST(AmcReaderTest, RandomEditsGiveAMotionOrALineNumberedError) {
+  const std::string walk = ReadFileOrDie(TestDataPath("07_01.amc"));
+  absl::StatusOr<Skeleton> skeleton = ReadAsfFile(TestDataPath("07.asf"));
+  ASSERT_TRUE(skeleton.ok()) << skeleton.status();
+  std::mt19937 random(1213);
+  for (int round = 0; round < 3000; ++round) {
+    const bool tiny = round % 10 != 0;
+    const std::string text = Mutate(tiny ? std::string(kTinyAmc) : walk, random, 1 + round % 4);
+    absl::StatusOr<Motion> motion = ParseAmc(text, tiny ? TinySkeleton() : *skeleton, Options());
+    if (motion.ok()) {
+      EXPECT_GT(motion->frame_count(), 0);
+      EXPECT_EQ(motion->values.size(),
+                static_cast<std::size_t>(motion->frame_count()) * motion->channel_count);
+      continue;
+    }
+    EXPECT_EQ(motion.status().code(), absl::StatusCode::kInvalidArgument) << motion.status();
+    EXPECT_EQ(std::string(motion.status().message()).rfind(std::string(kSource) + ":", 0), 0u)
+        << motion.status();
+  }
 }
 
 TEST(AmcReaderTest, FrameCapIsResourceExhausted) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "tests/core/acclaim_test_util.h"
@@ -14,6 +15,7 @@ namespace {
 using ::motionq::testing::ExpectErrorAt;
 using ::motionq::testing::kTinyAsf;
 using ::motionq::testing::LineOf;
+using ::motionq::testing::Mutate;
 using ::motionq::testing::ReadFileOrDie;
 using ::motionq::testing::ReplaceOnce;
 using ::motionq::testing::TestDataPath;
@@ -271,6 +273,24 @@ INSTANTIATE_TEST_SUITE_P(
                   "binary data (byte '\\x00')"},
         Rejection{"ControlByte", "name ltibia", "name lt\x01ibia", "name lt", "binary data"}),
     [](const ::testing::TestParamInfo<Rejection>& info) { return info.param.name; });
+
+TEST(AsfReaderTest, RandomEditsGiveASkeletonOrALineNumberedError) {
+  const std::string cmu = ReadFileOrDie(TestDataPath("16.asf"));
+  std::mt19937 random(1213);
+  for (int round = 0; round < 3000; ++round) {
+    const std::string text =
+        Mutate(round % 2 == 0 ? std::string(kTinyAsf) : cmu, random, 1 + round % 4);
+    absl::StatusOr<Skeleton> skeleton = Parse(text);
+    if (skeleton.ok()) {
+      EXPECT_EQ(skeleton->channel_offset.size(), skeleton->segments.size() + 1);
+      EXPECT_EQ(skeleton->channel_offset.back(), skeleton->channel_count());
+      continue;
+    }
+    EXPECT_EQ(skeleton.status().code(), absl::StatusCode::kInvalidArgument) << skeleton.status();
+    EXPECT_EQ(std::string(skeleton.status().message()).rfind(std::string(kSource) + ":", 0), 0u)
+        << skeleton.status();
+  }
+}
 
 TEST(AsfReaderTest, RejectsMissingRoot) {
   std::string text = ReplaceOnce(kTinyAsf,
