@@ -1,0 +1,103 @@
+// Speed of the quantization pipeline: window features plus quantization of parsed clips
+// (frames/s), histogram k-NN over 100,000 clips, and DTW re-ranking.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "core/amc_reader.h"
+#include "core/asf_reader.h"
+#include "core/codebook_file.h"
+#include "core/dtw.h"
+#include "core/knn.h"
+#include "core/quantization.h"
+#include "core/window_features.h"
+
+namespace motionq {
+namespace {
+
+const Codebook& DefaultCodebook() {
+  static const Codebook* codebook =
+      new Codebook(*ReadCodebookFile(MOTIONQ_SOURCE_DIR "/data/default_codebook.pb"));
+  return *codebook;
+}
+
+const Skeleton& CmuSkeleton() {
+  static const Skeleton* skeleton = new Skeleton(*ReadAsfFile(MOTIONQ_TEST_DATA_DIR "/131.asf"));
+  return *skeleton;
+}
+
+// A real clip (131_07: 120 fps) repeated to `repeats` times its length, as a long upload.
+Motion LongClip(int repeats) {
+  const Motion clip = *ReadAmcFile(MOTIONQ_TEST_DATA_DIR "/131_07.amc", CmuSkeleton());
+  Motion motion = clip;
+  for (int r = 1; r < repeats; ++r) {
+    motion.values.insert(motion.values.end(), clip.values.begin(), clip.values.end());
+  }
+  return motion;
+}
+
+void BM_FeaturesAndQuantize(benchmark::State& state) {
+  const Motion motion = LongClip(static_cast<int>(state.range(0)));
+  const BodyPartChannels parts = *ResolveBodyParts(CmuSkeleton(), CmuBodyPartMap());
+  const Codebook& codebook = DefaultCodebook();
+  for (auto _ : state) {
+    absl::StatusOr<FeatureMatrix> features = ExtractFeatures(motion, parts, codebook.features());
+    QuantizedClip clip = QuantizeFeatures(codebook, *features);
+    benchmark::DoNotOptimize(clip.histogram);
+  }
+  state.SetItemsProcessed(state.iterations() * motion.frame_count());
+  state.counters["frames"] = motion.frame_count();
+}
+BENCHMARK(BM_FeaturesAndQuantize)->Arg(1)->Arg(20)->Unit(benchmark::kMicrosecond);
+
+void BM_FeaturesOnly(benchmark::State& state) {
+  const Motion motion = LongClip(20);
+  const BodyPartChannels parts = *ResolveBodyParts(CmuSkeleton(), CmuBodyPartMap());
+  FeatureConfig config;
+  config.variant = static_cast<FeatureVariant>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(ExtractFeatures(motion, parts, config));
+  state.SetItemsProcessed(state.iterations() * motion.frame_count());
+  state.SetLabel(std::string(FeatureVariantName(config.variant)));
+}
+BENCHMARK(BM_FeaturesOnly)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+void BM_HistogramKnn(benchmark::State& state) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> unit(0, 1);
+  auto random_histogram = [&] {
+    Histogram h;
+    double total = 0;
+    for (double& bin : h) total += bin = unit(rng);
+    for (double& bin : h) bin /= total;
+    return h;
+  };
+  HistogramIndex index;
+  for (int i = 0; i < state.range(0); ++i) (void)index.Add(i, random_histogram());
+  const Histogram query = random_histogram();
+  const HistogramMetric metric = static_cast<HistogramMetric>(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(index.Search(query, 10, metric));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.SetLabel(std::string(HistogramMetricName(metric)));
+}
+BENCHMARK(BM_HistogramKnn)
+    ->Args({100000, 0})
+    ->Args({100000, 1})
+    ->Args({100000, 2})
+    ->Args({100000, 3})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_DtwFeatures(benchmark::State& state) {
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> normal(0, 1);
+  FeatureMatrix a(state.range(0), 3), b(state.range(0) * 5 / 4, 3);
+  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = normal(rng);
+  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = normal(rng);
+  const DtwOptions options{.band_fraction = 0.2};
+  for (auto _ : state) benchmark::DoNotOptimize(DtwDistance(a, b, options));
+}
+BENCHMARK(BM_DtwFeatures)->Arg(100)->Arg(400)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace motionq
+
+BENCHMARK_MAIN();
