@@ -1,0 +1,132 @@
+// motionq::client::Client against a real motionq-server: chunked uploads, local file errors,
+// retries while the server is not up yet, and deadlines that bound every call.
+#include "client/motionq_client.h"
+
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "client/channel.h"
+#include "tests/client/cli_test_util.h"
+
+namespace motionq::client::testing {
+namespace {
+
+Client MakeClient(const std::string& address, ClientOptions options = {}) {
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = CreateChannel({.target = address});
+  EXPECT_TRUE(channel.ok()) << channel.status();
+  return Client(*channel, options);
+}
+
+v1::ClipMetadata Metadata(const std::string& name, const std::string& asf) {
+  v1::ClipMetadata metadata;
+  metadata.set_name(name);
+  metadata.set_asf_text(ReadFile(TestDataPath(asf)));
+  return metadata;
+}
+
+TEST(MotionqClientTest, UploadsTheSameClipWhateverTheChunkSize) {
+  TempDir dir;
+  ServerProcess server(dir.path() / "motionq.db");
+  ASSERT_FALSE(server.address().empty());
+  const v1::ClipMetadata metadata = Metadata("141_01.amc", "07.asf");
+
+  Client whole = MakeClient(server.address());
+  absl::StatusOr<v1::UploadClipResponse> first =
+      whole.UploadClip(metadata, TestDataPath("141_01.amc"));
+  ASSERT_TRUE(first.ok()) << first.status();
+  EXPECT_TRUE(first->created());
+  EXPECT_EQ(first->frame_count(), 74u);
+
+  // 7-byte chunks split every line and number; the server must see the very same bytes.
+  for (std::size_t chunk : {std::size_t{7}, std::size_t{4096}, std::size_t{1} << 20}) {
+    Client chunked = MakeClient(server.address(), {.chunk_bytes = chunk});
+    absl::StatusOr<v1::UploadClipResponse> again =
+        chunked.UploadClip(metadata, TestDataPath("141_01.amc"));
+    ASSERT_TRUE(again.ok()) << again.status();
+    EXPECT_FALSE(again->created()) << "chunk " << chunk;
+    EXPECT_EQ(again->clip_id(), first->clip_id());
+    EXPECT_EQ(again->histogram().SerializeAsString(), first->histogram().SerializeAsString());
+  }
+
+  v1::ExampleMetadata example;
+  example.set_asf_text(metadata.asf_text());
+  absl::StatusOr<v1::SearchResponse> search =
+      MakeClient(server.address(), {.chunk_bytes = 1000})
+          .SearchByExample(example, TestDataPath("141_01.amc"));
+  ASSERT_TRUE(search.ok()) << search.status();
+  ASSERT_GE(search->hits_size(), 1);
+  EXPECT_EQ(search->hits(0).clip_id(), first->clip_id());
+  EXPECT_EQ(search->hits(0).distance(), 0);
+}
+
+TEST(MotionqClientTest, MissingFileFailsLocallyAndStoresNothing) {
+  TempDir dir;
+  ServerProcess server(dir.path() / "motionq.db");
+  Client client = MakeClient(server.address());
+  absl::StatusOr<v1::UploadClipResponse> response =
+      client.UploadClip(Metadata("x.amc", "07.asf"), (dir.path() / "absent.amc").string());
+  EXPECT_TRUE(absl::IsNotFound(response.status())) << response.status();
+  EXPECT_NE(response.status().message().find("absent.amc"), absl::string_view::npos);
+  absl::StatusOr<v1::GetStatsResponse> stats = client.GetStats();
+  ASSERT_TRUE(stats.ok()) << stats.status();
+  EXPECT_EQ(stats->clip_count(), 0u);
+  EXPECT_TRUE(absl::IsNotFound(client.DeleteClip(42)));
+}
+
+TEST(MotionqClientTest, RetriesWhileTheServerIsUnavailableUntilItComesUp) {
+  TempDir dir;
+  const int port = PickFreePort();
+  const std::string address = "127.0.0.1:" + std::to_string(port);
+  std::unique_ptr<ServerProcess> server;
+  std::thread starter([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    server = std::make_unique<ServerProcess>(dir.path() / "motionq.db", port);
+  });
+  Client client = MakeClient(address, {.deadline = absl::Seconds(20),
+                                       .max_attempts = 100,
+                                       .initial_backoff = absl::Milliseconds(50),
+                                       .max_backoff = absl::Milliseconds(400)});
+  absl::StatusOr<grpc::health::v1::HealthCheckResponse::ServingStatus> health =
+      client.CheckHealth();
+  starter.join();
+  ASSERT_TRUE(health.ok()) << health.status();
+  EXPECT_EQ(*health, grpc::health::v1::HealthCheckResponse::SERVING);
+
+  // Without retries the same situation fails at once.
+  Client impatient = MakeClient("127.0.0.1:" + std::to_string(PickFreePort()),
+                                {.deadline = absl::Seconds(20), .max_attempts = 1});
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(absl::IsUnavailable(impatient.GetStats().status()));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+}
+
+TEST(MotionqClientTest, TheDeadlineBoundsAllAttemptsTogether) {
+  // Accepts TCP connections but never answers.
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(listen(fd, 16), 0);
+  ASSERT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  Client client = MakeClient("127.0.0.1:" + std::to_string(ntohs(address.sin_port)),
+                             {.deadline = absl::Milliseconds(800), .max_attempts = 5});
+  const auto start = std::chrono::steady_clock::now();
+  const absl::StatusOr<v1::UploadClipResponse> response =
+      client.UploadClip(Metadata("07_01.amc", "07.asf"), TestDataPath("07_01.amc"));
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  close(fd);
+  EXPECT_TRUE(absl::IsDeadlineExceeded(response.status())) << response.status();
+  EXPECT_GE(elapsed, std::chrono::milliseconds(700));
+  EXPECT_LT(elapsed, std::chrono::milliseconds(2000));
+}
+
+}  // namespace
+}  // namespace motionq::client::testing
