@@ -1,0 +1,59 @@
+#include "server/security.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "core/status.h"
+
+namespace motionq::server {
+
+absl::StatusOr<std::unique_ptr<ServerSecurity>> ServerSecurity::Create(
+    std::string_view listen, const SecurityOptions& options) {
+  std::unique_ptr<ServerSecurity> security(new ServerSecurity());
+  const bool tls = options.tls.enabled();
+  const bool tokens = !options.tokens_file.empty();
+  MOTIONQ_RETURN_IF_ERROR(CheckTransportPolicy(listen, tls, tokens, options.insecure));
+  MOTIONQ_ASSIGN_OR_RETURN(security->credentials_, MakeServerCredentials(options.tls));
+  if (tokens) {
+    std::string permission_warning;
+    MOTIONQ_ASSIGN_OR_RETURN(TokenTable table,
+                             ReadTokensFile(options.tokens_file, &permission_warning));
+    security->tokens_ = std::make_unique<TokenTable>(std::move(table));
+    if (!permission_warning.empty()) security->warnings_.push_back(permission_warning);
+  }
+  security->description_ = DescribeTransport(listen, options.tls, tokens);
+  if (tokens) {
+    absl::StrAppend(&security->description_, " (", security->tokens_->size(), " tokens)");
+  }
+  if (!IsLoopbackAddress(listen) && !(tls && tokens)) {
+    std::vector<absl::string_view> risks;
+    if (!tls) risks.push_back("anyone on the network path can read the traffic");
+    if (!tokens) risks.push_back("anyone who reaches the port can call every method");
+    security->warnings_.push_back(
+        absl::StrCat("--insecure: serving ", std::string(listen), " without ",
+                     !tls && !tokens ? "TLS and tokens" : (!tls ? "TLS" : "tokens"), ": ",
+                     absl::StrJoin(risks, "; ")));
+  }
+  return security;
+}
+
+void ServerSecurity::RegisterServices(grpc::ServerBuilder& builder,
+                                      v1::IngestService::Service* ingest,
+                                      v1::QueryService::Service* query,
+                                      v1::AdminService::Service* admin) {
+  if (!tokens_) {
+    builder.RegisterService(ingest);
+    builder.RegisterService(query);
+    builder.RegisterService(admin);
+    return;
+  }
+  ingest_ = std::make_unique<AuthorizedIngestService>(ingest, tokens_.get());
+  query_ = std::make_unique<AuthorizedQueryService>(query, tokens_.get());
+  admin_ = std::make_unique<AuthorizedAdminService>(admin, tokens_.get());
+  builder.RegisterService(ingest_.get());
+  builder.RegisterService(query_.get());
+  builder.RegisterService(admin_.get());
+}
+
+}  // namespace motionq::server
