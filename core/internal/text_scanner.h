@@ -132,12 +132,14 @@ class TokenScanner {
   }
 
   // Parses the next token as a finite double. On error `*token` (if given) receives the
-  // offending token and the scanner moves past it. The success path is one std::from_chars call.
+  // offending token and the scanner moves past it. The result is always the correctly rounded
+  // value that std::from_chars gives; short decimals (the usual case) take a faster path.
   NumberError NextDouble(double* value, std::string_view* token = nullptr) {
     if (!HasToken()) {
       if (token != nullptr) *token = {};
       return NumberError::kMissing;
     }
+    if (ParseShortDecimal(value)) return NumberError::kOk;
     const char* start = pos_;
     const char* first = pos_;
     if (*first == '+' && first + 1 != end_ && (IsDigit(first[1]) || first[1] == '.')) ++first;
@@ -169,7 +171,50 @@ class TokenScanner {
   std::string_view rest() const { return {pos_, static_cast<std::size_t>(end_ - pos_)}; }
 
  private:
-  static bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+  static bool IsDigit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+  // Clinger's fast path: a decimal with at most 19 digits whose value is m * 10^e with
+  // m <= 2^53 and |e| <= 22 is one exactly rounded multiplication or division of two exact
+  // doubles. Returns false, consuming nothing, for anything else.
+  bool ParseShortDecimal(double* value) {
+    static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                              1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                              1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const char* p = pos_;
+    const bool negative = *p == '-';
+    if (*p == '-' || *p == '+') ++p;
+    std::uint64_t mantissa = 0;
+    int digits = 0;
+    int exponent = 0;
+    for (; p != end_ && IsDigit(*p); ++p, ++digits) mantissa = mantissa * 10 + (*p - '0');
+    if (p != end_ && *p == '.') {
+      const char* fraction = ++p;
+      for (; p != end_ && IsDigit(*p); ++p, ++digits) mantissa = mantissa * 10 + (*p - '0');
+      exponent = -static_cast<int>(p - fraction);
+    }
+    if (digits == 0 || digits > 19) return false;
+    if (p != end_ && (*p == 'e' || *p == 'E')) {
+      ++p;
+      const bool negative_exponent = p != end_ && *p == '-';
+      if (p != end_ && (*p == '-' || *p == '+')) ++p;
+      if (p == end_ || !IsDigit(*p)) return false;
+      int written = 0;
+      for (; p != end_ && IsDigit(*p); ++p) {
+        if (written < 1000) written = written * 10 + (*p - '0');
+      }
+      exponent += negative_exponent ? -written : written;
+    }
+    if (p != end_ && ClassOf(*p) != CharClass::kSeparator && ClassOf(*p) != CharClass::kComment) {
+      return false;
+    }
+    if (mantissa > (std::uint64_t{1} << 53) || exponent < -22 || exponent > 22) return false;
+    double magnitude = static_cast<double>(mantissa);
+    magnitude =
+        exponent < 0 ? magnitude / kPowersOfTen[-exponent] : magnitude * kPowersOfTen[exponent];
+    *value = negative ? -magnitude : magnitude;
+    pos_ = p;
+    return true;
+  }
 
   const char* pos_;
   const char* end_;

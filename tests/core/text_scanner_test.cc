@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -44,6 +48,36 @@ TEST(TextScannerTest, NextDoubleParsesNumbersAndNamesTheBadToken) {
   EXPECT_EQ(scanner.NextDouble(&value, &token), NumberError::kNotFinite);
   EXPECT_EQ(token, "1e999");
   EXPECT_EQ(scanner.NextDouble(&value, &token), NumberError::kMissing);
+}
+
+// NextDouble has its own path for short decimals; it must agree with std::from_chars bit for
+// bit, including where that path hands over (19 digits, 2^53, exponents beyond +-22).
+TEST(TextScannerTest, NextDoubleAgreesWithFromChars) {
+  std::mt19937_64 random(2026);
+  std::uniform_int_distribution<int> digit_count(1, 21), digit(0, 9), exponent(-40, 40),
+      shape(0, 5);
+  for (int i = 0; i < 200000; ++i) {
+    std::string text;
+    if (shape(random) == 0) text += '-';
+    const int digits = digit_count(random);
+    const int point = std::uniform_int_distribution<int>(0, digits)(random);
+    for (int d = 0; d < digits; ++d) {
+      if (d == point && shape(random) < 4) text += '.';
+      text += static_cast<char>('0' + digit(random));
+    }
+    if (shape(random) < 2)
+      text += (shape(random) < 3 ? "e" : "E") + std::to_string(exponent(random));
+    double expected = 0;
+    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), expected);
+    ASSERT_EQ(ec, std::errc()) << text;
+    ASSERT_EQ(end, text.data() + text.size()) << text;
+    double value = 0;
+    const std::string line = text + " ";
+    TokenScanner scanner(line);
+    ASSERT_EQ(scanner.NextDouble(&value), NumberError::kOk) << text;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(value), std::bit_cast<std::uint64_t>(expected))
+        << text << ": " << value << " vs " << expected;
+  }
 }
 
 TEST(TextScannerTest, ParseFiniteDoubleWantsTheWholeToken) {
