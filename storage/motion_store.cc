@@ -742,10 +742,12 @@ absl::StatusOr<ActiveIndex> MotionStore::LoadActiveIndex() {
       index.clips.reserve(static_cast<std::size_t>(clip_count));
       MOTIONQ_ASSIGN_OR_RETURN(
           ScopedStatement select,
+          // CROSS JOIN keeps clips as the outer loop: one sequential scan of clips plus one
+          // primary-key probe into quantizations per clip, and rows already in id order.
           db.Prepare(absl::StrCat("SELECT ", kClipColumns,
-                                  ", q.histogram FROM quantizations AS q JOIN clips ON "
-                                  "clips.id = q.clip_id WHERE q.codebook_version = ? "
-                                  "ORDER BY q.clip_id")));
+                                  ", q.histogram FROM clips CROSS JOIN quantizations AS q ON "
+                                  "q.clip_id = clips.id AND q.codebook_version = ? "
+                                  "ORDER BY clips.id")));
       select->BindInt64(1, *active);
       while (true) {
         MOTIONQ_ASSIGN_OR_RETURN(bool has_row, select->Step());
