@@ -43,6 +43,7 @@ class AmcReader {
  public:
   AmcReader(const Skeleton& skeleton, AmcReaderOptions options = {});
   AmcReader(AmcReader&&) = default;
+  AmcReader& operator=(AmcReader&&) = default;
 
   // Consumes the next piece of text. Lines and CRLF pairs may be split across chunks.
   absl::Status Feed(std::string_view chunk);

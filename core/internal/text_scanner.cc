@@ -31,7 +31,7 @@ std::string_view StripBlanks(std::string_view text) {
 
 std::size_t FindBinaryByte(std::string_view text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
-    if (ClassOf(text[i]) == CharClass::kBinary && text[i] != '\n' && text[i] != '\t') return i;
+    if (ClassOf(text[i]) == CharClass::kBinary) return i;
   }
   return std::string_view::npos;
 }
