@@ -2,8 +2,9 @@
 //
 //   motionq-inspect --asf F.asf [--amc F.amc] [--fps N]
 //
-// Exit status: 0 on success, 1 when a file cannot be read or is malformed (the reader's error
-// message goes to stderr), 2 on bad arguments (usage goes to stderr).
+// Exit status: 0 on success (and for --help, which prints usage to stdout), 1 when a file cannot
+// be read or is malformed (the reader's error message goes to stderr), 2 on bad arguments (usage
+// goes to stderr).
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,7 @@ constexpr char kUsage[] =
     "  --fps N      frame rate of the motion (default 120; AMC files do not carry one)\n";
 
 struct Arguments {
+  bool help = false;
   std::string asf;
   std::optional<std::string> amc;
   double fps = kDefaultFps;
@@ -45,7 +47,10 @@ std::optional<Arguments> ParseArguments(int argc, char** argv) {
   bool have_asf = false;
   for (int i = 1; i < argc; ++i) {
     std::string_view arg = argv[i];
-    if (arg == "--help" || arg == "-h") return std::nullopt;
+    if (arg == "--help" || arg == "-h") {
+      arguments.help = true;
+      return arguments;
+    }
     std::string_view flag = arg;
     std::optional<std::string_view> value;
     if (std::size_t equals = arg.find('='); equals != std::string_view::npos) {
@@ -106,6 +111,10 @@ int Run(int argc, char** argv) {
   if (!arguments.has_value()) {
     std::fputs(kUsage, stderr);
     return 2;
+  }
+  if (arguments->help) {
+    std::fputs(kUsage, stdout);
+    return 0;
   }
   absl::StatusOr<Skeleton> skeleton = ReadAsfFile(arguments->asf);
   if (!skeleton.ok()) {

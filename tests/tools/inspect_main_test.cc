@@ -79,6 +79,12 @@ TEST(InspectMainTest, BadInputExitsOneWithTheReadersMessage) {
   EXPECT_THAT(result.output, HasSubstr("NOT_FOUND"));
 }
 
+TEST(InspectMainTest, HelpPrintsUsageAndSucceeds) {
+  Result result = RunInspect("--help");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("usage: motionq-inspect"));
+}
+
 TEST(InspectMainTest, BadArgumentsPrintUsageAndExitTwo) {
   for (const std::string& arguments :
        {std::string(""), std::string("--amc x.amc"), std::string("--asf"),
