@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
 #include "core/status.h"
 #include "storage/internal/codec.h"
 #include "storage/internal/compression.h"
@@ -173,8 +174,10 @@ absl::Status ValidateNewClip(const NewClip& clip) {
 
 absl::Status WrapOpenError(const absl::Status& status, const std::string& path) {
   if (status.ok()) return status;
-  return absl::Status(status.code(), absl::StrCat("cannot open ", path,
-                                                  " as a motionq database: ", status.message()));
+  absl::string_view detail = status.message();
+  absl::ConsumePrefix(&detail, path + ": ");  // the new message leads with the path already
+  return absl::Status(status.code(),
+                      absl::StrCat("cannot open ", path, " as a motionq database: ", detail));
 }
 
 }  // namespace
