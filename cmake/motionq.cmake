@@ -3,6 +3,15 @@
 
 set(MOTIONQ_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
+# MOTIONQ_SANITIZE=address,undefined instruments every target of the build folder (use a separate
+# one: scripts/sanitize-test.sh). UBSan findings abort, so ctest reports them as failures.
+set(MOTIONQ_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")
+if(MOTIONQ_SANITIZE)
+  add_compile_options(-fsanitize=${MOTIONQ_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${MOTIONQ_SANITIZE})
+endif()
+
 # motionq_library(NAME SRCS ... DEPS ...): a static library motionq_NAME, alias motionq::NAME.
 function(motionq_library name)
   cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
