@@ -38,22 +38,4 @@ absl::StatusOr<std::unique_ptr<ServerSecurity>> ServerSecurity::Create(
   return security;
 }
 
-void ServerSecurity::RegisterServices(grpc::ServerBuilder& builder,
-                                      v1::IngestService::Service* ingest,
-                                      v1::QueryService::Service* query,
-                                      v1::AdminService::Service* admin) {
-  if (!tokens_) {
-    builder.RegisterService(ingest);
-    builder.RegisterService(query);
-    builder.RegisterService(admin);
-    return;
-  }
-  ingest_ = std::make_unique<AuthorizedIngestService>(ingest, tokens_.get());
-  query_ = std::make_unique<AuthorizedQueryService>(query, tokens_.get());
-  admin_ = std::make_unique<AuthorizedAdminService>(admin, tokens_.get());
-  builder.RegisterService(ingest_.get());
-  builder.RegisterService(query_.get());
-  builder.RegisterService(admin_.get());
-}
-
 }  // namespace motionq::server

@@ -1,0 +1,104 @@
+#include "server/guarded_services.h"
+
+#include <optional>
+
+#include "absl/strings/str_cat.h"
+
+namespace motionq::server {
+namespace {
+
+enum class Shape { kUnary, kClipStream };
+
+// Runs `call` only when the caller's token grants `role` and, for a clip stream, there is room
+// for one more.
+template <typename Call>
+grpc::Status Guarded(grpc::ServerContext* context, const CallGuards& guards, Role role, Shape shape,
+                     Call call) {
+  if (guards.tokens != nullptr) {
+    grpc::Status status = Authorize(*context, *guards.tokens, role);
+    if (!status.ok()) return status;
+  }
+  if (shape == Shape::kClipStream && guards.uploads != nullptr) {
+    const std::optional<UploadAdmission::Ticket> ticket = guards.uploads->TryAdmit();
+    if (!ticket) {
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+              absl::StrCat("too many uploads in progress (at most ", guards.uploads->limit(),
+                           " at once); retry later")};
+    }
+    return call();  // the ticket is held until the implementation returns
+  }
+  return call();
+}
+
+}  // namespace
+
+grpc::Status GuardedIngestService::RegisterSkeleton(grpc::ServerContext* context,
+                                                    const v1::RegisterSkeletonRequest* request,
+                                                    v1::RegisterSkeletonResponse* response) {
+  return Guarded(context, guards_, Role::kWrite, Shape::kUnary,
+                 [&] { return inner_.RegisterSkeleton(context, request, response); });
+}
+
+grpc::Status GuardedIngestService::UploadClip(grpc::ServerContext* context,
+                                              grpc::ServerReader<v1::UploadClipRequest>* stream,
+                                              v1::UploadClipResponse* response) {
+  return Guarded(context, guards_, Role::kWrite, Shape::kClipStream,
+                 [&] { return inner_.UploadClip(context, stream, response); });
+}
+
+grpc::Status GuardedIngestService::GetClip(grpc::ServerContext* context,
+                                           const v1::GetClipRequest* request,
+                                           v1::GetClipResponse* response) {
+  return Guarded(context, guards_, Role::kRead, Shape::kUnary,
+                 [&] { return inner_.GetClip(context, request, response); });
+}
+
+grpc::Status GuardedIngestService::ListClips(grpc::ServerContext* context,
+                                             const v1::ListClipsRequest* request,
+                                             v1::ListClipsResponse* response) {
+  return Guarded(context, guards_, Role::kRead, Shape::kUnary,
+                 [&] { return inner_.ListClips(context, request, response); });
+}
+
+grpc::Status GuardedIngestService::DeleteClip(grpc::ServerContext* context,
+                                              const v1::DeleteClipRequest* request,
+                                              v1::DeleteClipResponse* response) {
+  return Guarded(context, guards_, Role::kWrite, Shape::kUnary,
+                 [&] { return inner_.DeleteClip(context, request, response); });
+}
+
+grpc::Status GuardedQueryService::SearchById(grpc::ServerContext* context,
+                                             const v1::SearchByIdRequest* request,
+                                             v1::SearchResponse* response) {
+  return Guarded(context, guards_, Role::kRead, Shape::kUnary,
+                 [&] { return inner_.SearchById(context, request, response); });
+}
+
+grpc::Status GuardedQueryService::SearchByExample(
+    grpc::ServerContext* context, grpc::ServerReader<v1::SearchByExampleRequest>* stream,
+    v1::SearchResponse* response) {
+  return Guarded(context, guards_, Role::kRead, Shape::kClipStream,
+                 [&] { return inner_.SearchByExample(context, stream, response); });
+}
+
+grpc::Status GuardedAdminService::TrainCodebook(grpc::ServerContext* context,
+                                                const v1::TrainCodebookRequest* request,
+                                                v1::TrainCodebookResponse* response) {
+  return Guarded(context, guards_, Role::kWrite, Shape::kUnary,
+                 [&] { return inner_.TrainCodebook(context, request, response); });
+}
+
+grpc::Status GuardedAdminService::GetStats(grpc::ServerContext* context,
+                                           const v1::GetStatsRequest* request,
+                                           v1::GetStatsResponse* response) {
+  return Guarded(context, guards_, Role::kWrite, Shape::kUnary,
+                 [&] { return inner_.GetStats(context, request, response); });
+}
+
+void GuardedServices::RegisterWith(grpc::ServerBuilder& builder) {
+  builder.RegisterService(&ingest_);
+  builder.RegisterService(&query_);
+  builder.RegisterService(&admin_);
+}
+
+}  // namespace motionq::server

@@ -1,0 +1,105 @@
+// Front ends for the motionq services that check a call before the implementation runs, so a
+// refused call never reaches the engine (nothing read, nothing stored):
+//
+// 1. the caller's token (server/auth.h), when the server has a tokens file, for the role the
+//    method needs: UNAUTHENTICATED / PERMISSION_DENIED;
+//      read:  QueryService (SearchById, SearchByExample), IngestService.GetClip, .ListClips
+//      write: IngestService.RegisterSkeleton, .UploadClip, .DeleteClip, AdminService (all)
+// 2. for the clip streams (UploadClip, SearchByExample), a place in the UploadAdmission bound:
+//    RESOURCE_EXHAUSTED when it is full. The place is held until the implementation returns.
+//
+// The health and reflection services are not wrapped and stay open.
+//
+// Thread safety: as the wrapped services. The implementations, the token table and the
+// admission must outlive the front ends.
+#ifndef MOTIONQ_SERVER_GUARDED_SERVICES_H_
+#define MOTIONQ_SERVER_GUARDED_SERVICES_H_
+
+#include <grpcpp/server_builder.h>
+
+#include "motionq/v1/admin.grpc.pb.h"
+#include "motionq/v1/ingest.grpc.pb.h"
+#include "motionq/v1/query.grpc.pb.h"
+#include "server/auth.h"
+#include "server/upload_admission.h"
+
+namespace motionq::server {
+
+struct CallGuards {
+  const TokenTable* tokens = nullptr;  // null: no authentication
+  UploadAdmission* uploads = nullptr;  // null: no bound on concurrent clip streams
+};
+
+class GuardedIngestService final : public v1::IngestService::Service {
+ public:
+  GuardedIngestService(v1::IngestService::Service* inner, CallGuards guards)
+      : inner_(*inner), guards_(guards) {}
+
+  grpc::Status RegisterSkeleton(grpc::ServerContext* context,
+                                const v1::RegisterSkeletonRequest* request,
+                                v1::RegisterSkeletonResponse* response) override;
+  grpc::Status UploadClip(grpc::ServerContext* context,
+                          grpc::ServerReader<v1::UploadClipRequest>* stream,
+                          v1::UploadClipResponse* response) override;
+  grpc::Status GetClip(grpc::ServerContext* context, const v1::GetClipRequest* request,
+                       v1::GetClipResponse* response) override;
+  grpc::Status ListClips(grpc::ServerContext* context, const v1::ListClipsRequest* request,
+                         v1::ListClipsResponse* response) override;
+  grpc::Status DeleteClip(grpc::ServerContext* context, const v1::DeleteClipRequest* request,
+                          v1::DeleteClipResponse* response) override;
+
+ private:
+  v1::IngestService::Service& inner_;
+  const CallGuards guards_;
+};
+
+class GuardedQueryService final : public v1::QueryService::Service {
+ public:
+  GuardedQueryService(v1::QueryService::Service* inner, CallGuards guards)
+      : inner_(*inner), guards_(guards) {}
+
+  grpc::Status SearchById(grpc::ServerContext* context, const v1::SearchByIdRequest* request,
+                          v1::SearchResponse* response) override;
+  grpc::Status SearchByExample(grpc::ServerContext* context,
+                               grpc::ServerReader<v1::SearchByExampleRequest>* stream,
+                               v1::SearchResponse* response) override;
+
+ private:
+  v1::QueryService::Service& inner_;
+  const CallGuards guards_;
+};
+
+class GuardedAdminService final : public v1::AdminService::Service {
+ public:
+  GuardedAdminService(v1::AdminService::Service* inner, CallGuards guards)
+      : inner_(*inner), guards_(guards) {}
+
+  grpc::Status TrainCodebook(grpc::ServerContext* context, const v1::TrainCodebookRequest* request,
+                             v1::TrainCodebookResponse* response) override;
+  grpc::Status GetStats(grpc::ServerContext* context, const v1::GetStatsRequest* request,
+                        v1::GetStatsResponse* response) override;
+
+ private:
+  v1::AdminService::Service& inner_;
+  const CallGuards guards_;
+};
+
+// The three front ends over the three implementations, registered together.
+class GuardedServices {
+ public:
+  GuardedServices(v1::IngestService::Service* ingest, v1::QueryService::Service* query,
+                  v1::AdminService::Service* admin, CallGuards guards)
+      : ingest_(ingest, guards), query_(query, guards), admin_(admin, guards) {}
+
+  // The front ends must outlive the server built by `builder`.
+  void RegisterWith(grpc::ServerBuilder& builder);
+
+ private:
+  GuardedIngestService ingest_;
+  GuardedQueryService query_;
+  GuardedAdminService admin_;
+};
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_GUARDED_SERVICES_H_
