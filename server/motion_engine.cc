@@ -443,7 +443,7 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
   }
 
   search.k = params.rerank_candidates > 0 ? std::max(params.rerank_candidates, params.k)
-                                          : std::max(4 * params.k, 50);
+                                          : std::max(2 * params.k, 32);
   std::vector<IndexHit> candidates = index_.Search(search);
 
   RetrievalItem query_item;

@@ -146,8 +146,8 @@ struct ClipListing {
 struct SearchParams {
   int k = 10;
   HistogramMetric metric = HistogramMetric::kChiSquare;
-  Rerank rerank = Rerank::kNone;
-  int rerank_candidates = 0;  // 0 = max(4k, 50)
+  Rerank rerank = Rerank::kDtwFeatures;
+  int rerank_candidates = 0;  // 0 = max(2k, 32)
   IndexFilter filter;
   bool include_self = false;  // SearchById only
 };

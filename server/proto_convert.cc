@@ -122,9 +122,9 @@ v1::Metric MetricToProto(HistogramMetric metric) {
 
 absl::StatusOr<Rerank> RerankFromProto(v1::Rerank rerank) {
   switch (rerank) {
-    case v1::RERANK_UNSPECIFIED:
     case v1::RERANK_NONE:
       return Rerank::kNone;
+    case v1::RERANK_UNSPECIFIED:
     case v1::RERANK_DTW_FEATURES:
       return Rerank::kDtwFeatures;
     case v1::RERANK_DTW_SYMBOLS:

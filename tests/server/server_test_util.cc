@@ -1,0 +1,126 @@
+#include "tests/server/server_test_util.h"
+
+#include <grpcpp/client_context.h>
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "server/server_config.h"
+
+namespace motionq::server::testing {
+
+std::string ReadTestData(const std::string& name) {
+  const std::string path = std::string(MOTIONQ_TEST_DATA_DIR) + "/" + name;
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot open " << path;
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  path_ = std::filesystem::temp_directory_path() /
+          absl::StrCat("motionq-server-test-", ::getpid(), "-", counter++);
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+ServerOptions TestServerOptions(const std::string& db_path) {
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.engine.db_path = db_path;
+  options.engine.default_codebook_path = DefaultCodebookPath();
+  return options;
+}
+
+TestServer::TestServer(ServerOptions options) : options_(std::move(options)) { Start(); }
+
+TestServer::~TestServer() { Stop(); }
+
+void TestServer::Start() {
+  auto server = MotionqServer::Start(options_);
+  ASSERT_TRUE(server.ok()) << server.status();
+  server_ = *std::move(server);
+  channel_ = grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
+  ingest_ = v1::IngestService::NewStub(channel_);
+  query_ = v1::QueryService::NewStub(channel_);
+  admin_ = v1::AdminService::NewStub(channel_);
+}
+
+void TestServer::Stop() {
+  ingest_.reset();
+  query_.reset();
+  admin_.reset();
+  channel_.reset();
+  if (server_) {
+    server_->Shutdown(std::chrono::seconds(5));
+    server_->Wait();
+    server_.reset();
+  }
+}
+
+std::uint64_t TestServer::ClipCount() {
+  grpc::ClientContext context;
+  v1::GetStatsResponse stats;
+  const grpc::Status status = admin().GetStats(&context, v1::GetStatsRequest(), &stats);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  return stats.clip_count();
+}
+
+namespace {
+
+template <typename Request, typename Response, typename Metadata, typename Stub, typename Method>
+grpc::Status StreamClip(Stub& stub, Method method, const Metadata& metadata, std::string_view amc,
+                        Response* response, std::size_t chunk_bytes) {
+  grpc::ClientContext context;
+  auto writer = (stub.*method)(&context, response);
+  Request request;
+  *request.mutable_metadata() = metadata;
+  bool open = writer->Write(request);
+  for (std::size_t at = 0; open && at < amc.size(); at += chunk_bytes) {
+    request.set_amc_chunk(std::string(amc.substr(at, chunk_bytes)));
+    open = writer->Write(request);
+  }
+  writer->WritesDone();
+  return writer->Finish();
+}
+
+}  // namespace
+
+grpc::Status UploadClip(v1::IngestService::Stub& stub, const v1::ClipMetadata& metadata,
+                        std::string_view amc, v1::UploadClipResponse* response,
+                        std::size_t chunk_bytes) {
+  return StreamClip<v1::UploadClipRequest>(stub, &v1::IngestService::Stub::UploadClip, metadata,
+                                           amc, response, chunk_bytes);
+}
+
+grpc::Status SearchByExample(v1::QueryService::Stub& stub, const v1::ExampleMetadata& metadata,
+                             std::string_view amc, v1::SearchResponse* response,
+                             std::size_t chunk_bytes) {
+  return StreamClip<v1::SearchByExampleRequest>(stub, &v1::QueryService::Stub::SearchByExample,
+                                                metadata, amc, response, chunk_bytes);
+}
+
+v1::ClipMetadata ClipMetadataFor(const std::string& name, std::int64_t skeleton_id,
+                                 const std::string& label) {
+  v1::ClipMetadata metadata;
+  metadata.set_name(name);
+  metadata.set_skeleton_id(skeleton_id);
+  metadata.set_label(label);
+  metadata.set_fps(120);
+  return metadata;
+}
+
+}  // namespace motionq::server::testing
