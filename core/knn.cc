@@ -10,29 +10,69 @@ namespace motionq {
 namespace {
 
 constexpr int kBins = kSymbolCount;
+constexpr int kLanes = HistogramIndex::kBlockRows;
 
 // Distances are computed in single precision over the float store. L2 is kept squared during
 // the scan (same order) and rooted for the results.
 template <HistogramMetric kMetric>
-void ScanDistances(const float* __restrict histograms, std::size_t count, const float* query,
-                   float* __restrict out) {
-  for (std::size_t i = 0; i < count; ++i) {
-    const float* row = histograms + i * kBins;
-    float total = 0;
-    for (int b = 0; b < kBins; ++b) {
-      const float diff = row[b] - query[b];
-      if constexpr (kMetric == HistogramMetric::kL1) {
-        total += std::abs(diff);
-      } else if constexpr (kMetric == HistogramMetric::kL2) {
-        total += diff * diff;
-      } else if constexpr (kMetric == HistogramMetric::kChiSquare) {
-        // a + b == 0 implies diff == 0, so the floor only avoids 0 / 0.
-        total += diff * diff / std::max(row[b] + query[b], std::numeric_limits<float>::min());
-      } else {
-        total += std::min(row[b], query[b]);
-      }
-    }
-    out[i] = kMetric == HistogramMetric::kIntersection ? 1.0f - total : total;
+float Term(float stored, float query) {
+  const float diff = stored - query;
+  if constexpr (kMetric == HistogramMetric::kL1) {
+    return std::abs(diff);
+  } else if constexpr (kMetric == HistogramMetric::kL2) {
+    return diff * diff;
+  } else if constexpr (kMetric == HistogramMetric::kChiSquare) {
+    // a + b == 0 implies diff == 0, so the floor only avoids 0 / 0.
+    return diff * diff / std::max(stored + query, std::numeric_limits<float>::min());
+  } else {
+    return std::min(stored, query);
+  }
+}
+
+// Distances of kLanes consecutive histograms. Bin b of lane l is at base[b * kBinStride +
+// l * kLaneStride]: (1, 8) for a row-major array, (kLanes, 1) for HistogramIndex's blocks, where
+// the lane loop is the vectorised one.
+template <HistogramMetric kMetric, int kBinStride, int kLaneStride>
+void BlockDistances(const float* __restrict base, const float* __restrict query,
+                    float* __restrict out) {
+  float total[kLanes] = {};
+  for (int b = 0; b < kBins; ++b) {
+    for (int l = 0; l < kLanes; ++l)
+      total[l] += Term<kMetric>(base[b * kBinStride + l * kLaneStride], query[b]);
+  }
+  for (int l = 0; l < kLanes; ++l) {
+    out[l] = kMetric == HistogramMetric::kIntersection ? 1.0f - total[l] : total[l];
+  }
+}
+
+template <HistogramMetric kMetric, int kBinStride, int kLaneStride>
+void ScanBlocks(const float* data, std::size_t blocks, std::size_t block_floats, const float* query,
+                float* out) {
+  for (std::size_t i = 0; i < blocks; ++i) {
+    BlockDistances<kMetric, kBinStride, kLaneStride>(data + i * block_floats, query,
+                                                     out + i * kLanes);
+  }
+}
+
+// Distances of `blocks` blocks; compiled for AVX2 as well, chosen at run time.
+template <int kBinStride, int kLaneStride>
+__attribute__((target_clones("avx2", "default"))) void Scan(HistogramMetric metric,
+                                                            const float* data, std::size_t blocks,
+                                                            const float* query, float* out) {
+  constexpr std::size_t kBlockFloats = kLanes * kBins;
+  switch (metric) {
+    case HistogramMetric::kL1:
+      return ScanBlocks<HistogramMetric::kL1, kBinStride, kLaneStride>(data, blocks, kBlockFloats,
+                                                                       query, out);
+    case HistogramMetric::kL2:
+      return ScanBlocks<HistogramMetric::kL2, kBinStride, kLaneStride>(data, blocks, kBlockFloats,
+                                                                       query, out);
+    case HistogramMetric::kChiSquare:
+      return ScanBlocks<HistogramMetric::kChiSquare, kBinStride, kLaneStride>(
+          data, blocks, kBlockFloats, query, out);
+    case HistogramMetric::kIntersection:
+      return ScanBlocks<HistogramMetric::kIntersection, kBinStride, kLaneStride>(
+          data, blocks, kBlockFloats, query, out);
   }
 }
 
@@ -40,42 +80,20 @@ bool Before(float da, std::int64_t ia, float db, std::int64_t ib) {
   return da < db || (da == db && ia < ib);
 }
 
-}  // namespace
-
-std::vector<Neighbor> NearestHistograms(std::span<const float> histograms,
-                                        std::span<const std::int64_t> ids, const Histogram& query,
-                                        int k, HistogramMetric metric,
-                                        std::optional<std::int64_t> exclude) {
-  const std::size_t count = ids.size();
-  if (k <= 0 || count == 0) return {};
-  float q[kBins];
-  for (int b = 0; b < kBins; ++b) q[b] = static_cast<float>(query[b]);
-  thread_local std::vector<float> distances;
-  distances.resize(count);
-  switch (metric) {
-    case HistogramMetric::kL1:
-      ScanDistances<HistogramMetric::kL1>(histograms.data(), count, q, distances.data());
-      break;
-    case HistogramMetric::kL2:
-      ScanDistances<HistogramMetric::kL2>(histograms.data(), count, q, distances.data());
-      break;
-    case HistogramMetric::kChiSquare:
-      ScanDistances<HistogramMetric::kChiSquare>(histograms.data(), count, q, distances.data());
-      break;
-    case HistogramMetric::kIntersection:
-      ScanDistances<HistogramMetric::kIntersection>(histograms.data(), count, q, distances.data());
-      break;
-  }
-  // Selection: a small sorted buffer of the best k; most rows fail the threshold test.
+// The k best of `distances` (one per id) by (distance, id).
+std::vector<Neighbor> SelectNearest(const float* distances, std::span<const std::int64_t> ids,
+                                    int k, HistogramMetric metric,
+                                    std::optional<std::int64_t> exclude) {
   struct Entry {
     float distance;
     std::int64_t id;
   };
   std::vector<Entry> best;
-  best.reserve(std::min<std::size_t>(count, static_cast<std::size_t>(k)) + 1);
-  for (std::size_t i = 0; i < count; ++i) {
+  best.reserve(std::min<std::size_t>(ids.size(), static_cast<std::size_t>(k)) + 1);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
     const float d = distances[i];
     const std::int64_t id = ids[i];
+    // Most rows fail this test once the buffer is full.
     if (best.size() == static_cast<std::size_t>(k) &&
         !Before(d, id, best.back().distance, best.back().id)) {
       continue;
@@ -97,11 +115,45 @@ std::vector<Neighbor> NearestHistograms(std::span<const float> histograms,
   return result;
 }
 
+void ToFloat(const Histogram& histogram, float* out) {
+  for (int b = 0; b < kBins; ++b) out[b] = static_cast<float>(histogram[b]);
+}
+
+}  // namespace
+
+std::vector<Neighbor> NearestHistograms(std::span<const float> histograms,
+                                        std::span<const std::int64_t> ids, const Histogram& query,
+                                        int k, HistogramMetric metric,
+                                        std::optional<std::int64_t> exclude) {
+  const std::size_t count = ids.size();
+  if (k <= 0 || count == 0) return {};
+  float q[kBins];
+  ToFloat(query, q);
+  const std::size_t full_blocks = count / kLanes;
+  thread_local std::vector<float> distances;
+  distances.resize(full_blocks * kLanes + kLanes);
+  Scan<1, kBins>(metric, histograms.data(), full_blocks, q, distances.data());
+  if (count > full_blocks * kLanes) {
+    // The tail, padded to a whole block.
+    float tail[kLanes * kBins] = {};
+    std::copy(histograms.begin() + full_blocks * kLanes * kBins, histograms.end(), tail);
+    Scan<1, kBins>(metric, tail, 1, q, distances.data() + full_blocks * kLanes);
+  }
+  return SelectNearest(distances.data(), ids, k, metric, exclude);
+}
+
+float* HistogramIndex::Slot(std::size_t row) {
+  return blocks_.data() + (row / kBlockRows) * kBlockRows * kBins + row % kBlockRows;
+}
+
 absl::Status HistogramIndex::Add(std::int64_t id, const Histogram& histogram) {
   if (Contains(id)) return absl::AlreadyExistsError(absl::StrCat("histogram ", id, " exists"));
-  rows_.emplace(id, ids_.size());
+  const std::size_t row = ids_.size();
+  if (row % kBlockRows == 0) blocks_.resize(blocks_.size() + kBlockRows * kBins, 0.0f);
+  float* slot = Slot(row);
+  for (int b = 0; b < kBins; ++b) slot[b * kBlockRows] = static_cast<float>(histogram[b]);
+  rows_.emplace(id, row);
   ids_.push_back(id);
-  for (double bin : histogram) histograms_.push_back(static_cast<float>(bin));
   return absl::OkStatus();
 }
 
@@ -111,11 +163,15 @@ absl::Status HistogramIndex::Remove(std::int64_t id) {
   const std::size_t row = it->second;
   const std::size_t last = ids_.size() - 1;
   rows_.erase(it);
-  if (row != last) rows_[ids_[last]] = row;
-  ids_[row] = ids_[last];
-  std::copy_n(histograms_.begin() + last * kBins, kBins, histograms_.begin() + row * kBins);
+  if (row != last) {
+    rows_[ids_[last]] = row;
+    ids_[row] = ids_[last];
+    const float* from = Slot(last);
+    float* to = Slot(row);
+    for (int b = 0; b < kBins; ++b) to[b * kBlockRows] = from[b * kBlockRows];
+  }
   ids_.pop_back();
-  histograms_.resize(last * kBins);
+  blocks_.resize((ids_.size() + kBlockRows - 1) / kBlockRows * kBlockRows * kBins);
   return absl::OkStatus();
 }
 
@@ -123,7 +179,16 @@ bool HistogramIndex::Contains(std::int64_t id) const { return rows_.contains(id)
 
 std::vector<Neighbor> HistogramIndex::Search(const Histogram& query, int k, HistogramMetric metric,
                                              std::optional<std::int64_t> exclude) const {
-  return NearestHistograms(histograms_, ids_, query, k, metric, exclude);
+  if (k <= 0 || ids_.empty()) return {};
+  float q[kBins];
+  ToFloat(query, q);
+  const std::size_t blocks = blocks_.size() / (kBlockRows * kBins);
+  thread_local std::vector<float> distances;
+  distances.resize(blocks * kBlockRows);
+  // Padding lanes of the last block are scanned but never selected: SelectNearest reads only
+  // the first ids_.size() distances.
+  Scan<kBlockRows, 1>(metric, blocks_.data(), blocks, q, distances.data());
+  return SelectNearest(distances.data(), ids_, k, metric, exclude);
 }
 
 }  // namespace motionq

@@ -1,7 +1,7 @@
 // Exact k-nearest-neighbour search over 8-bin histograms.
 //
-// Histograms are held as one contiguous row-major float array (8 floats per clip) and scanned
-// linearly; the distance loop has no branches so the compiler vectorises it. Results are sorted
+// Histograms are held in contiguous float arrays and scanned linearly; the distance loop has no
+// branches and is compiled for AVX2 too (chosen at run time), so it vectorises. Results are sorted
 // by (distance, id): equal distances are broken by the smaller id, so results are deterministic.
 //
 // HistogramIndex is not synchronised: concurrent Search calls are safe, Add/Remove need
@@ -37,6 +37,10 @@ std::vector<Neighbor> NearestHistograms(std::span<const float> histograms,
 
 class HistogramIndex {
  public:
+  // Histograms are stored in blocks of kBlockRows: bin-major within a block, so the distance
+  // loop runs across kBlockRows clips at once.
+  static constexpr int kBlockRows = 16;
+
   // AlreadyExists if `id` is present.
   absl::Status Add(std::int64_t id, const Histogram& histogram);
   // NotFound if `id` is absent. Moves the last entry into the hole (O(1) after the lookup).
@@ -49,7 +53,9 @@ class HistogramIndex {
   bool Contains(std::int64_t id) const;
 
  private:
-  std::vector<float> histograms_;  // size() * 8
+  float* Slot(std::size_t row);  // bin 0 of `row`; bin b is at Slot(row)[b * kBlockRows]
+
+  std::vector<float> blocks_;  // ceil(size() / kBlockRows) blocks of kBlockRows * 8 floats
   std::vector<std::int64_t> ids_;
   std::unordered_map<std::int64_t, std::size_t> rows_;  // id -> row
 };

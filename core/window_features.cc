@@ -24,37 +24,27 @@ bool UsesVelocity(FeatureVariant variant) {
 
 // The columns of one body part, transformed per the variant, as a frames x d matrix.
 struct PartData {
-  ColMatrix values;
+  RowMatrixXd values;
 };
-
-// Removes 360-degree (or 2 pi) jumps so consecutive values differ by at most half a turn.
-void Unwrap(double period, double* column, int frame_count) {
-  double offset = 0;
-  double previous_raw = column[0];
-  for (int t = 1; t < frame_count; ++t) {
-    const double raw = column[t];
-    offset -= period * std::round((raw - previous_raw) / period);
-    previous_raw = raw;
-    column[t] = raw + offset;
-  }
-}
 
 // Velocity in length units per kVelocityTimeUnit seconds: the CMU capture interval, so at CMU
 // rates it is the per-frame displacement. Per second, translation would outweigh every angle of
 // the torso (a walk covers ~100 units/s); per frame, it would depend on the rate.
 constexpr double kVelocityTimeUnit = 1.0 / 120.0;
 
-// Backward difference; frame 0 takes frame 1's velocity.
-void ToVelocity(double fps, double* column, int frame_count) {
-  if (frame_count < 2) {
-    column[0] = 0;
-    return;
-  }
-  const double scale = fps * kVelocityTimeUnit;
-  for (int t = frame_count - 1; t >= 1; --t) column[t] = (column[t] - column[t - 1]) * scale;
-  column[0] = column[1];
-}
+// How one output column is derived from its motion channel, with its running state.
+struct ColumnTransform {
+  int channel = 0;
+  double* out = nullptr;  // frame 0 of the output column; frame f at out[f * stride]
+  Eigen::Index stride = 0;
+  bool unwrap = false;    // remove full-turn jumps so consecutive values differ < half a turn
+  bool velocity = false;  // backward difference; frame 0 takes frame 1's velocity
+  double previous_raw = 0;
+  double offset = 0;     // accumulated unwrapping correction
+  double reference = 0;  // first value, subtracted when centring (keeps running sums small)
+};
 
+// One pass over the frames in storage order (the motion is row-major), writing every part.
 absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
                            FeatureVariant variant, std::array<PartData, kBodyPartCount>& out) {
   const int frames = motion.frame_count();
@@ -63,30 +53,48 @@ absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
   for (int c : parts.root_translation_columns) is_translation[c] = 1;
   for (int c : parts.rotation_columns) is_rotation[c] = 1;
   const double period = motion.angle_unit == AngleUnit::kDegrees ? 360.0 : 2 * std::numbers::pi;
+  const double velocity_scale = motion.fps * kVelocityTimeUnit;
+  const bool centered = IsCentered(variant);
+  std::vector<ColumnTransform> transforms;
   for (int p = 0; p < kBodyPartCount; ++p) {
-    const std::vector<int>& columns = parts.columns[p];
-    ColMatrix& values = out[p].values;
-    values.resize(frames, static_cast<Eigen::Index>(columns.size()));
-    for (size_t j = 0; j < columns.size(); ++j) {
-      const int c = columns[j];
-      double* column = values.col(static_cast<Eigen::Index>(j)).data();
-      const double* source = motion.values.data() + c;
-      for (int t = 0; t < frames; ++t) column[t] = source[static_cast<size_t>(t) * channels];
-      for (int t = 0; t < frames; ++t) {
-        if (!std::isfinite(column[t])) {
-          return absl::InvalidArgumentError(
-              absl::StrCat("motion value at frame ", t + 1, ", channel ", c, " is not finite"));
+    out[p].values.resize(frames, static_cast<Eigen::Index>(parts.columns[p].size()));
+    for (size_t j = 0; j < parts.columns[p].size(); ++j) {
+      const int c = parts.columns[p][j];
+      ColumnTransform t;
+      t.channel = c;
+      t.out = out[p].values.data() + j;
+      t.stride = out[p].values.cols();
+      t.unwrap = variant == FeatureVariant::kCenteredVelocityUnwrapped && is_rotation[c];
+      t.velocity = UsesVelocity(variant) && is_translation[c];
+      transforms.push_back(t);
+    }
+  }
+  for (int f = 0; f < frames; ++f) {
+    const double* row = motion.values.data() + static_cast<size_t>(f) * channels;
+    for (ColumnTransform& t : transforms) {
+      const double raw = row[t.channel];
+      if (!std::isfinite(raw)) {
+        return absl::InvalidArgumentError(absl::StrCat("motion value at frame ", f + 1,
+                                                       ", channel ", t.channel, " is not finite"));
+      }
+      double value = raw;
+      if (t.unwrap) {
+        if (f > 0) {
+          const double jump = raw - t.previous_raw;
+          if (std::abs(jump) > 0.5 * period) t.offset -= period * std::round(jump / period);
         }
+        value = raw + t.offset;
       }
-      if (variant == FeatureVariant::kCenteredVelocityUnwrapped && is_rotation[c]) {
-        Unwrap(period, column, frames);
+      if (t.velocity) {
+        value = f == 0 ? 0.0 : (raw - t.previous_raw) * velocity_scale;
+        if (f == 1) t.out[0] = value - t.reference;
       }
-      if (UsesVelocity(variant) && is_translation[c]) ToVelocity(motion.fps, column, frames);
-      if (IsCentered(variant)) {
-        // Centring is shift-invariant; shifting by the first value keeps the running sums small.
-        const double reference = column[0];
-        for (int t = 0; t < frames; ++t) column[t] -= reference;
+      t.previous_raw = raw;
+      if (centered) {
+        if (f == 0) t.reference = value;
+        value -= t.reference;
       }
+      t.out[f * t.stride] = value;
     }
   }
   return absl::OkStatus();
@@ -100,7 +108,7 @@ struct RunningSums {
 
 // Sigma1 / sqrt(n) of every window of one part, from prefix sums: the window [s, e) has
 // Gram = P(e) - P(s). Snapshots P(s) wait in a ring until their window ends.
-void PartFeatures(const ColMatrix& x, const WindowGeometry& geometry, bool centered, int column,
+void PartFeatures(const RowMatrixXd& x, const WindowGeometry& geometry, bool centered, int column,
                   FeatureMatrix& features) {
   const int d = static_cast<int>(x.cols());
   const int window_count = geometry.window_count;
@@ -142,6 +150,7 @@ void PartFeatures(const ColMatrix& x, const WindowGeometry& geometry, bool cente
       const Eigen::VectorXd mean = (running.sum - start.sum) * (1.0 / n);
       window_matrix.selfadjointView<Eigen::Lower>().rankUpdate(mean, -1.0);
     }
+    window_matrix.triangularView<Eigen::StrictlyUpper>() = window_matrix.transpose();
     features(k, column) = std::sqrt(std::max(0.0, solver.Solve(window_matrix)));
   }
 }

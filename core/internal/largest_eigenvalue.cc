@@ -1,56 +1,83 @@
 #include "core/internal/largest_eigenvalue.h"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace motionq::internal {
 namespace {
 
-constexpr int kMaxIterations = 1000;
-constexpr double kRelativeTolerance = 1e-12;
+constexpr int kSteps = 4;  // Krylov dimension per cycle
+constexpr int kMaxCycles = 200;
+constexpr double kResidualTolerance = 1e-5;  // relative to the Ritz value
+
+// The Krylov projection, padded to kSteps x kSteps when the space is smaller: fixed-size
+// solvers are several times faster than dynamic ones at this size.
+using Small = Eigen::Matrix<double, kSteps, kSteps>;
 
 }  // namespace
 
 LargestEigenvalueSolver::LargestEigenvalueSolver(int dimension)
-    : vector_(dimension), product_(dimension) {
+    : start_(dimension), product_(dimension), basis_(dimension, kSteps + 1) {
   ResetStart();
 }
 
 // A start with a component along every axis and no symmetry between them.
 void LargestEigenvalueSolver::ResetStart() {
-  for (Eigen::Index i = 0; i < vector_.size(); ++i)
-    vector_[i] = 1.0 + 0.01 * static_cast<double>(i);
-  vector_.normalize();
+  for (Eigen::Index i = 0; i < start_.size(); ++i) {
+    start_[i] = 1.0 + 0.01 * static_cast<double>(i);
+  }
+  start_.normalize();
 }
 
 double LargestEigenvalueSolver::Solve(const Eigen::MatrixXd& matrix) {
-  const auto symmetric = matrix.selfadjointView<Eigen::Lower>();
-  double previous = -1;
-  bool restarted = false;
-  for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
-    product_.noalias() = symmetric * vector_;
-    const double rayleigh = vector_.dot(product_);
-    const double norm = product_.norm();
-    if (!(norm > 0) || !std::isfinite(norm)) {
-      // The warm start is orthogonal to the range (or the matrix is zero): try a fresh start
-      // once before concluding lambda_max is 0.
-      if (restarted) {
-        last_iterations_ = iteration;
-        ResetStart();
-        return 0;
+  const int d = static_cast<int>(matrix.rows());
+  const int steps = std::min(kSteps, d);
+  Eigen::Matrix<double, kSteps, 1> alpha, beta;
+  Eigen::SelfAdjointEigenSolver<Small> small;
+  last_products_ = 0;
+  double ritz = 0;
+  for (int cycle = 0; cycle < kMaxCycles; ++cycle) {
+    basis_.col(0) = start_;
+    int k = 0;  // Krylov dimension reached
+    double residual_norm = 0;
+    for (; k < steps; ++k) {
+      Eigen::VectorXd& w = product_;
+      w.noalias() = matrix * basis_.col(k);
+      ++last_products_;
+      alpha[k] = basis_.col(k).dot(w);
+      // Full re-orthogonalisation: cheap at this size and keeps the small problem exact.
+      w.noalias() -= basis_.leftCols(k + 1) * (basis_.leftCols(k + 1).transpose() * w);
+      residual_norm = w.norm();
+      beta[k] = residual_norm;
+      if (!(residual_norm > 1e-14 * std::max(1.0, std::abs(alpha[k])))) {
+        ++k;
+        residual_norm = 0;  // the Krylov space is invariant: its Ritz values are exact
+        break;
       }
-      restarted = true;
+      basis_.col(k + 1) = w / residual_norm;
+    }
+    // Padding eigenvalues sit below every Ritz value of a PSD matrix, so they are never the top.
+    double pad = -1;
+    for (int i = 0; i < k; ++i) pad = std::min(pad, -1 - std::abs(alpha[i]));
+    Small t = Small::Zero();
+    for (int i = 0; i < kSteps; ++i) t(i, i) = i < k ? alpha[i] : pad;
+    for (int i = 0; i + 1 < k; ++i) t(i + 1, i) = t(i, i + 1) = beta[i];
+    small.compute(t);
+    const int top = kSteps - 1;  // eigenvalues are sorted ascending
+    ritz = small.eigenvalues()[top];
+    const auto s = small.eigenvectors().col(top);
+    start_ = basis_.leftCols(k) * s.head(k);
+    const double norm = start_.norm();
+    if (!(norm > 0) || !std::isfinite(ritz)) {
       ResetStart();
-      continue;
+      return 0;
     }
-    vector_ = product_ / norm;
-    if (std::abs(rayleigh - previous) <= kRelativeTolerance * rayleigh) {
-      last_iterations_ = iteration;
-      return rayleigh;
-    }
-    previous = rayleigh;
+    start_ /= norm;
+    const double residual = residual_norm * std::abs(s[k - 1]);
+    if (residual <= kResidualTolerance * std::abs(ritz) || residual == 0) return ritz;
   }
-  last_iterations_ = kMaxIterations;
-  return previous;
+  return ritz;
 }
 
 }  // namespace motionq::internal

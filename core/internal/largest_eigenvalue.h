@@ -1,6 +1,7 @@
-// Largest eigenvalue of a small symmetric positive semi-definite matrix by power iteration,
-// warm-started from the previous call's eigenvector: consecutive sliding windows have nearly
-// the same principal direction, so a few iterations usually suffice.
+// Largest eigenvalue of a small symmetric positive semi-definite matrix by restarted Lanczos,
+// warm-started from the previous call's Ritz vector: consecutive sliding windows have nearly
+// the same principal direction, so one short Krylov cycle usually suffices (about 3x fewer
+// matrix-vector products than power iteration, which converges only as (lambda2/lambda1)^k).
 //
 // Not thread-safe (holds the warm-start vector); use one solver per thread and matrix size.
 #ifndef MOTIONQ_CORE_INTERNAL_LARGEST_EIGENVALUE_H_
@@ -14,18 +15,23 @@ class LargestEigenvalueSolver {
  public:
   explicit LargestEigenvalueSolver(int dimension);
 
-  // `matrix` is d x d; only its lower triangle is read. Returns lambda_max (>= 0 for PSD input),
-  // accurate to about 1e-9 relative.
+  // `matrix` is d x d and symmetric (both triangles filled: a full product vectorises better
+  // than a self-adjoint one at this size). Returns lambda_max (>= 0 for PSD input) to about
+  // 1e-7 relative: the Ritz residual is below 1e-5 lambda and the eigenvalue error is of the
+  // order of the squared residual over the spectral gap. Features need no more, and every
+  // Krylov step costs a matrix-vector product.
   double Solve(const Eigen::MatrixXd& matrix);
 
-  int last_iterations() const { return last_iterations_; }
+  // Matrix-vector products of the last Solve.
+  int last_products() const { return last_products_; }
 
  private:
   void ResetStart();
 
-  Eigen::VectorXd vector_;
+  Eigen::VectorXd start_;
   Eigen::VectorXd product_;
-  int last_iterations_ = 0;
+  Eigen::MatrixXd basis_;  // d x (steps + 1) Lanczos vectors
+  int last_products_ = 0;
 };
 
 }  // namespace motionq::internal

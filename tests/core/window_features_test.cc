@@ -84,9 +84,9 @@ TEST(LargestEigenvalueTest, MatchesSelfAdjointSolverWithWarmStarts) {
   for (int trial = 0; trial < 50; ++trial) {
     Eigen::MatrixXd a(40, 24);
     for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = normal(rng);
-    const Eigen::MatrixXd gram = a.transpose() * a;
+    const Eigen::MatrixXd gram = a.transpose() * a;  // symmetric, both triangles
     const double expected = gram.selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff();
-    EXPECT_NEAR(solver.Solve(gram), expected, 1e-8 * expected);
+    EXPECT_NEAR(solver.Solve(gram), expected, 1e-7 * expected);
   }
   EXPECT_EQ(solver.Solve(Eigen::MatrixXd::Zero(24, 24)), 0.0);
 }
