@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -77,11 +80,24 @@ struct ShippedClip {
   std::string asf;
 };
 
-inline const std::vector<ShippedClip>& ShippedClips() {
-  static const std::vector<ShippedClip> clips = {
-      {"07_01.amc", "07.asf"},   {"09_01.amc", "09.asf"},  {"16_35.amc", "16.asf"},
-      {"131_07.amc", "131.asf"}, {"141_01.amc", "07.asf"},
-  };
+inline void PrintTo(const ShippedClip& clip, std::ostream* out) {
+  *out << clip.amc << " with " << clip.asf;
+}
+
+// Every .amc in tests/data, read with its subject's ASF ("07_01.amc" -> "07.asf"), or 07.asf
+// for subjects without one (CMU subjects 08 and 141).
+inline std::vector<ShippedClip> ShippedClips() {
+  namespace fs = std::filesystem;
+  std::vector<ShippedClip> clips;
+  for (const fs::directory_entry& entry : fs::directory_iterator(MOTIONQ_TEST_DATA_DIR)) {
+    if (entry.path().extension() != ".amc") continue;
+    const std::string stem = entry.path().stem().string();
+    std::string asf = stem.substr(0, stem.find('_')) + ".asf";
+    if (!fs::exists(fs::path(MOTIONQ_TEST_DATA_DIR) / asf)) asf = "07.asf";
+    clips.push_back({entry.path().filename().string(), asf});
+  }
+  std::sort(clips.begin(), clips.end(),
+            [](const ShippedClip& a, const ShippedClip& b) { return a.amc < b.amc; });
   return clips;
 }
 

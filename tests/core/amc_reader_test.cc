@@ -387,6 +387,12 @@ class ShippedClipTest : public ::testing::TestWithParam<ShippedClip> {
   std::string text_;
 };
 
+TEST(AmcReaderTest, ShipsAWalkARunAndACrlfClip) {
+  std::vector<std::string> names;
+  for (const ShippedClip& clip : ShippedClips()) names.push_back(clip.amc);
+  EXPECT_THAT(names, ::testing::IsSupersetOf({"07_01.amc", "09_01.amc", "131_07.amc"}));
+}
+
 TEST_P(ShippedClipTest, Has62ChannelsAndEveryFrame) {
   absl::StatusOr<Motion> motion = ReadAmcFile(TestDataPath(GetParam().amc), skeleton_);
   ASSERT_TRUE(motion.ok()) << motion.status();
