@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <thread>
@@ -163,9 +164,12 @@ absl::StatusOr<std::vector<int>> KMeans3(const std::vector<LoadedClip>& eval,
   return NearestByHistogram(histograms, truth, settings.retrieval.metric);
 }
 
-// LVQ1 (Kohonen et al.): 8 prototypes started by k-means, each labelled with the majority
-// category of its windows; a window pulls its nearest prototype closer when the labels agree
-// and pushes it away otherwise. Windows are then quantized to their nearest prototype.
+// LVQ2.1 (Kohonen et al.): 8 prototypes started by k-means, each labelled with the majority
+// category of its windows. When a window falls near the border between its two nearest
+// prototypes and exactly one of them has the window's category, that one moves toward the
+// window and the other away (LVQ1's unconditional pushes drive prototypes away for good when
+// there are more categories than prototypes). Windows are then quantized to their nearest
+// prototype.
 absl::StatusOr<std::vector<int>> Lvq(const std::vector<LoadedClip>& eval,
                                      const std::vector<int>& truth,
                                      const std::vector<LoadedClip>& train,
@@ -199,6 +203,8 @@ absl::StatusOr<std::vector<int>> Lvq(const std::vector<LoadedClip>& eval,
     }
     prototype_label[k] = std::max(best, 0);
   }
+  constexpr double kWindow = 0.3;  // relative width of the border zone
+  const double border = (1 - kWindow) / (1 + kWindow);
   std::vector<size_t> order(x.rows());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   const double steps = static_cast<double>(kEpochs) * static_cast<double>(order.size());
@@ -207,9 +213,29 @@ absl::StatusOr<std::vector<int>> Lvq(const std::vector<LoadedClip>& eval,
     std::shuffle(order.begin(), order.end(), rng);
     for (size_t i : order) {
       const double rate = kInitialRate * (1.0 - step++ / steps);
-      const int k = NearestCentre(prototypes, x.row(i));
-      const double sign = prototype_label[k] == window_label[i] ? 1.0 : -1.0;
-      prototypes.row(k) += sign * rate * (x.row(i) - prototypes.row(k));
+      int first = -1, second = -1;
+      double d_first = std::numeric_limits<double>::infinity(), d_second = d_first;
+      for (int k = 0; k < kClusters; ++k) {
+        const double d = (prototypes.row(k) - x.row(i)).norm();
+        if (d < d_first) {
+          second = first;
+          d_second = d_first;
+          first = k;
+          d_first = d;
+        } else if (d < d_second) {
+          second = k;
+          d_second = d;
+        }
+      }
+      const bool first_right = prototype_label[first] == window_label[i];
+      const bool second_right = prototype_label[second] == window_label[i];
+      if (first_right == second_right || !(d_second > 0) || d_first / d_second <= border) {
+        continue;
+      }
+      const int right = first_right ? first : second;
+      const int wrong = first_right ? second : first;
+      prototypes.row(right) += rate * (x.row(i) - prototypes.row(right));
+      prototypes.row(wrong) -= rate * (x.row(i) - prototypes.row(wrong));
     }
   }
   std::vector<Histogram> histograms(eval.size());
