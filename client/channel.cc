@@ -18,6 +18,10 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> CreateChannel(const ChannelOption
   // Uploads carry whole AMC files in chunks, but responses (a clip's symbol runs, a page of
   // clips with histograms) can exceed the 4 MiB default for long clips.
   args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
+  // gRPC's reconnect backoff grows to 2 minutes by default; a client that retries UNAVAILABLE
+  // within a deadline of seconds must find a server that came back within about as long.
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 200);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
   return grpc::CreateCustomChannel(options.target, grpc::InsecureChannelCredentials(), args);
 }
 

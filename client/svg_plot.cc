@@ -227,7 +227,7 @@ std::string RenderClipSvg(const ClipPlot& clip) {
 
 std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<HistogramPanel>& hits) {
   constexpr int kColumns = 4;
-  constexpr double kPanelWidth = 230, kPanelHeight = 200, kGap = 16, kMargin = 20;
+  constexpr double kPanelWidth = 220, kPanelHeight = 200, kGap = 12, kMargin = 20;
   constexpr double kHeaderHeight = 92;
   const int panel_count = 1 + static_cast<int>(hits.size());
   const int columns = std::min(kColumns, panel_count);
@@ -261,8 +261,8 @@ std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<Histo
                     "\"/>\n");
     // Long clip names are cut so that they stay inside the panel.
     std::string title = panel.title;
-    if (title.size() > 32) {
-      std::size_t cut = 30;
+    if (title.size() > 28) {
+      std::size_t cut = 26;
       while (cut > 0 && (static_cast<unsigned char>(title[cut]) & 0xC0) == 0x80) --cut;
       title = title.substr(0, cut) + "...";
     }

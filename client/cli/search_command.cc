@@ -133,7 +133,14 @@ int RunSearch(CommandContext& context, const ParsedArgs& args) {
 
   const std::string svg_path = args.Get("svg");
   if (!svg_path.empty()) {
-    const absl::Status written = WriteSvg(*response, query_name, svg_path);
+    // The picture names the stored query clip; without its name it still shows the id.
+    std::string picture_name = query_name;
+    if (by_id) {
+      absl::StatusOr<v1::GetClipResponse> query_clip = context.client.GetClip(*id);
+      if (query_clip.ok())
+        picture_name = absl::StrCat(query_clip->clip().name(), " (clip ", *id, ")");
+    }
+    const absl::Status written = WriteSvg(*response, picture_name, svg_path);
     if (!written.ok()) return ReportError(context, "search --svg", written);
   }
   if (context.json) {

@@ -27,6 +27,17 @@ constexpr char kLabels[] =
     "141_01.amc\trun\t07.asf\n"
     "16_35.amc\trun\n";
 
+// Copies the five sample clips (and their skeletons) this test relies on into `folder`, so
+// that clips added to tests/data later change nothing here.
+std::string CopySampleClips(const std::filesystem::path& folder) {
+  std::filesystem::create_directories(folder);
+  for (const char* name : {"07.asf", "07_01.amc", "09.asf", "09_01.amc", "131.asf", "131_07.amc",
+                           "141_01.amc", "16.asf", "16_35.amc"}) {
+    std::filesystem::copy_file(TestDataPath(name), folder / name);
+  }
+  return folder.string();
+}
+
 std::vector<std::string> With(std::vector<std::string> args, const std::string& server) {
   args.push_back("--server");
   args.push_back(server);
@@ -40,9 +51,9 @@ class CliTest : public ::testing::Test {
     dir_ = new TempDir();
     server_ = new ServerProcess(dir_->path() / "motionq.db");
     std::ofstream(dir_->path() / "labels.tsv") << kLabels;
-    const CliResult result = RunCli(With(
-        {"upload-dir", MOTIONQ_TEST_DATA_DIR, "--labels", (dir_->path() / "labels.tsv").string()},
-        server_->address()));
+    const CliResult result = RunCli(With({"upload-dir", CopySampleClips(dir_->path() / "clips"),
+                                          "--labels", (dir_->path() / "labels.tsv").string()},
+                                         server_->address()));
     upload_dir_result_ = new CliResult(result);
   }
   static void TearDownTestSuite() {
@@ -152,9 +163,16 @@ TEST_F(CliTest, SearchByIdPrintsARankedTable) {
                 Member(hits[i - 1], "distance").number_value());
     }
   }
-  const Value with_self = RunJson({"search", "--id", "2", "--include-self", "-k", "1"});
-  EXPECT_EQ(Member(Member(with_self, "hits").list_value().values(0), "id").number_value(), 2);
-  EXPECT_EQ(Member(Member(with_self, "hits").list_value().values(0), "distance").number_value(), 0);
+  // With --include-self the query itself is a hit at distance 0 (ties go to the lower id).
+  const Value with_self = RunJson({"search", "--id", "2", "--include-self", "-k", "5"});
+  bool found_self = false;
+  for (const Value& hit : Member(with_self, "hits").list_value().values()) {
+    if (Member(hit, "id").number_value() == 2) {
+      found_self = true;
+      EXPECT_EQ(Member(hit, "distance").number_value(), 0);
+    }
+  }
+  EXPECT_TRUE(found_self);
 }
 
 TEST_F(CliTest, SearchByExampleFindsTheStoredCopyFirstAtDistanceZero) {
@@ -352,8 +370,10 @@ TEST_F(CliMutationTest, DeleteRemovesTheClipAndASecondDeleteIsNotFound) {
 }
 
 TEST_F(CliMutationTest, TrainFitsANewCodebookAndStatsShowsIt) {
-  ASSERT_EQ(Run({"upload-dir", MOTIONQ_TEST_DATA_DIR, "--asf", TestDataPath("07.asf")}).exit_code,
-            0);
+  ASSERT_EQ(
+      Run({"upload-dir", CopySampleClips(dir_.path() / "clips"), "--asf", TestDataPath("07.asf")})
+          .exit_code,
+      0);
   const Value before = ParseJson(Run({"stats", "--json"}).out);
   const CliResult train = Run({"train", "--seed", "7", "--json"});
   ASSERT_EQ(train.exit_code, 0) << train.err;
