@@ -5,12 +5,14 @@
 //   motionq-eval --labels dev.tsv --data cmu/ [--json out.json] [--seeds 1,2,3,4,5] ...
 //
 // Defaults are the best configuration measured on dev.tsv; see --help for every option.
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/flags/flag.h"
@@ -121,15 +123,32 @@ absl::Status Run() {
   const double load_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  // Seeds run concurrently (each leave-one-out then runs single-threaded).
+  std::vector<absl::StatusOr<std::vector<int>>> predictions(seeds.size());
+  {
+    EvalSettings per_seed = settings;
+    if (seeds.size() > 1) per_seed.threads = 1;
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t s = next++; s < seeds.size(); s = next++) {
+        predictions[s] =
+            LeaveOneOutPredictions(clips, truth, train, train_truth, per_seed, seeds[s]);
+      }
+    };
+    std::vector<std::thread> pool;
+    const int workers = std::min<int>(settings.threads, static_cast<int>(seeds.size()));
+    for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& thread : pool) thread.join();
+  }
   std::vector<ClassificationReport> runs;
-  for (unsigned long long seed : seeds) {
-    MOTIONQ_ASSIGN_OR_RETURN(
-        std::vector<int> predicted,
-        LeaveOneOutPredictions(clips, truth, train, train_truth, settings, seed));
+  for (size_t s = 0; s < seeds.size(); ++s) {
+    MOTIONQ_RETURN_IF_ERROR(predictions[s].status());
+    const std::vector<int>& predicted = *predictions[s];
     if (absl::GetFlag(FLAGS_show_errors)) {
       for (size_t i = 0; i < clips.size(); ++i) {
         if (predicted[i] == truth[i]) continue;
-        std::cout << absl::StrFormat("seed %llu: %s (%s) classified as %s\n", seed,
+        std::cout << absl::StrFormat("seed %llu: %s (%s) classified as %s\n", seeds[s],
                                      clips[i].listing.clip, categories[truth[i]],
                                      predicted[i] < 0 ? "nothing" : categories[predicted[i]]);
       }
