@@ -175,6 +175,15 @@ TEST_F(CliTest, SearchByIdPrintsARankedTable) {
   EXPECT_TRUE(found_self);
 }
 
+TEST_F(CliTest, SearchReRanksWhenAsked) {
+  const Value json = RunJson({"search", "--id", "3", "-k", "3", "--rerank", "dtw-symbols"});
+  EXPECT_EQ(Member(json, "rerank").string_value(), "dtw-symbols");
+  EXPECT_EQ(Member(json, "hits").list_value().values_size(), 3);
+  const Value plain = RunJson({"search", "--id", "3", "-k", "3"});
+  EXPECT_EQ(Member(plain, "rerank").string_value(), "none");
+  EXPECT_EQ(Member(plain, "metric").string_value(), "chi2");
+}
+
 TEST_F(CliTest, SearchByExampleFindsTheStoredCopyFirstAtDistanceZero) {
   const Value json = RunJson(
       {"search", "--asf", TestDataPath("131.asf"), "--amc", TestDataPath("131_07.amc"), "-k", "3"});
@@ -248,6 +257,8 @@ TEST_F(CliTest, StatsAndHealth) {
   EXPECT_EQ(
       Member(RunJson({"health", "--service", "motionq.v1.QueryService"}), "status").string_value(),
       "SERVING");
+  // An unknown service is NOT_FOUND in the health protocol.
+  EXPECT_EQ(Run({"health", "--service", "no.such.Service"}).exit_code, 15);
   // The server address may also come from the environment, and --server may precede the command.
   const CliResult from_env = RunCli({"health"}, {{"MOTIONQ_SERVER", server_->address()}});
   EXPECT_EQ(from_env.exit_code, 0) << from_env.err;
@@ -320,6 +331,18 @@ TEST_F(CliMutationTest, UploadOfABadClipIsRejectedWithTheServersReason) {
   EXPECT_EQ(
       ParseJson(Run({"stats", "--json"}).out).struct_value().fields().at("clips").number_value(),
       0);
+}
+
+TEST(CliLimitTest, UploadOverTheServersLimitIsResourceExhausted) {
+  TempDir dir;
+  ServerProcess server(dir.path() / "motionq.db", 0, {"--max-upload-bytes", "10000"});
+  ASSERT_FALSE(server.address().empty());
+  const CliResult result = RunCli({"upload", "--asf", TestDataPath("07.asf"), "--amc",
+                                   TestDataPath("07_01.amc"), "--server", server.address()});
+  EXPECT_EQ(result.exit_code, 18) << result.err;  // 10 + RESOURCE_EXHAUSTED
+  EXPECT_NE(result.err.find("RESOURCE_EXHAUSTED"), std::string::npos) << result.err;
+  const CliResult stats = RunCli({"stats", "--json", "--server", server.address()});
+  EXPECT_EQ(Member(ParseJson(stats.out), "clips").number_value(), 0);
 }
 
 TEST_F(CliMutationTest, UploadDirReportsAndSkipsABadFileAndExitsOne) {

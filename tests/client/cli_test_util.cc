@@ -40,7 +40,8 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ignored);
 }
 
-ServerProcess::ServerProcess(const std::filesystem::path& db_path, int port) {
+ServerProcess::ServerProcess(const std::filesystem::path& db_path, int port,
+                             const std::vector<std::string>& extra_args) {
   int fds[2];
   if (pipe(fds) != 0) {
     ADD_FAILURE() << "pipe failed";
@@ -53,6 +54,7 @@ ServerProcess::ServerProcess(const std::filesystem::path& db_path, int port) {
                                    db_path.string(),
                                    "--log-level",
                                    "info"};
+  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   pid_ = fork();
   if (pid_ == 0) {
     dup2(fds[1], STDERR_FILENO);

@@ -29,11 +29,12 @@ class TempDir {
 };
 
 // motionq-server (MOTIONQ_BIN_DIR) on 127.0.0.1:`port` (0: any free port) with the database
-// `db_path`; the constructor returns once the server logged its address (or failed: then
-// address() is empty and a test failure is recorded). SIGKILLed on destruction.
+// `db_path` and `extra_args`; the constructor returns once the server logged its address (or
+// failed: then address() is empty and a test failure is recorded). SIGKILLed on destruction.
 class ServerProcess {
  public:
-  explicit ServerProcess(const std::filesystem::path& db_path, int port = 0);
+  explicit ServerProcess(const std::filesystem::path& db_path, int port = 0,
+                         const std::vector<std::string>& extra_args = {});
   ~ServerProcess();
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;
