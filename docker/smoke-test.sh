@@ -112,7 +112,7 @@ elif [ "$base_image" = "$default_base" ]; then
 else
   fail "base image $base_image not found (only $default_base is made here)"
 fi
-pm image inspect --format 'base size {{.Size}} bytes' "$base_image"
+echo "base size $(($(pm image inspect --format '{{.Size}}' "$base_image") / 1000000)) MB"
 
 # --- 3. host client, image -------------------------------------------------------------------
 if [ -n "${MOTIONQ_CLIENT:-}" ]; then
@@ -132,7 +132,7 @@ buildah build --isolation=chroot --network=host --format docker \
   -f docker/Dockerfile -t "$image" .
 base_size=$(pm image inspect --format '{{.Size}}' "$base_image")
 image_size=$(pm image inspect --format '{{.Size}}' "$image")
-echo "image size $image_size bytes, $(((image_size - base_size) / 1000000)) MB above the base"
+echo "image size $((image_size / 1000000)) MB, $(((image_size - base_size) / 1000000)) MB above the base"
 
 # --- 4. run, health, upload, search ----------------------------------------------------------
 server=
@@ -174,8 +174,8 @@ for clip in "${clips[@]}"; do
   out=$("$client" --server "$server" --json upload --asf "tests/data/$asf" \
     --amc "tests/data/$amc" --name "$name" --label "$label") || fail "upload of $amc failed"
   id=$(json "$out" 'd["id"]')
-  echo "uploaded $amc as clip $id: $(json "$out" 'd["frames"]') frames," \
-    "histogram $(json "$out" 'd["histogram"]')"
+  echo "uploaded $amc as clip $id: $(json "$out" '"%d frames, %d windows, histogram %s" % (
+    d["frames"], d["windows"], json.dumps(d["histogram"]))')"
   ids+=("$id")
 done
 [ "$(printf '%s\n' "${ids[@]}" | sort -u | wc -l)" -eq ${#clips[@]} ] ||
