@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <iterator>
 #include <limits>
 
 #include "absl/strings/str_cat.h"
@@ -14,65 +16,72 @@ constexpr int kLanes = HistogramIndex::kBlockRows;
 
 // Distances are computed in single precision over the float store. L2 is kept squared during
 // the scan (same order) and rooted for the results.
+//
+// Lanes holds one bin of kLanes clips (GCC vector extension: whole-register arithmetic on any
+// x86-64, AVX2 where available through the target clones below).
+// The helpers below pass vectors by value but are always inlined, so GCC's note that AVX changes
+// the calling convention of such functions never applies.
+#pragma GCC diagnostic ignored "-Wpsabi"
+using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+using LaneBits = std::int32_t __attribute__((vector_size(kLanes * sizeof(float))));
+
+// Branch-free lane-wise helpers: bit operations, which every vector unit has.
+[[gnu::always_inline]] inline Lanes Select(LaneBits mask, Lanes a, Lanes b) {
+  return __builtin_bit_cast(
+      Lanes, (__builtin_bit_cast(LaneBits, a) & mask) | (__builtin_bit_cast(LaneBits, b) & ~mask));
+}
+[[gnu::always_inline]] inline Lanes Abs(Lanes a) {
+  return __builtin_bit_cast(Lanes, __builtin_bit_cast(LaneBits, a) & 0x7fffffff);
+}
+
+// Distances of the kLanes clips of a bin-major block (bin b of lane l at block[b * kLanes + l]).
 template <HistogramMetric kMetric>
-float Term(float stored, float query) {
-  const float diff = stored - query;
-  if constexpr (kMetric == HistogramMetric::kL1) {
-    return std::abs(diff);
-  } else if constexpr (kMetric == HistogramMetric::kL2) {
-    return diff * diff;
-  } else if constexpr (kMetric == HistogramMetric::kChiSquare) {
-    // a + b == 0 implies diff == 0, so the floor only avoids 0 / 0.
-    return diff * diff / std::max(stored + query, std::numeric_limits<float>::min());
-  } else {
-    return std::min(stored, query);
-  }
-}
-
-// Distances of kLanes consecutive histograms. Bin b of lane l is at base[b * kBinStride +
-// l * kLaneStride]: (1, 8) for a row-major array, (kLanes, 1) for HistogramIndex's blocks, where
-// the lane loop is the vectorised one.
-template <HistogramMetric kMetric, int kBinStride, int kLaneStride>
-void BlockDistances(const float* __restrict base, const float* __restrict query,
-                    float* __restrict out) {
-  float total[kLanes] = {};
+[[gnu::always_inline]] inline Lanes BlockDistances(const float* block, const float* query) {
+  Lanes total = {};
   for (int b = 0; b < kBins; ++b) {
-    for (int l = 0; l < kLanes; ++l)
-      total[l] += Term<kMetric>(base[b * kBinStride + l * kLaneStride], query[b]);
+    Lanes x;
+    std::memcpy(&x, block + b * kLanes, sizeof x);
+    const Lanes q = Lanes{} + query[b];
+    const Lanes diff = x - q;
+    if constexpr (kMetric == HistogramMetric::kL1) {
+      total += Abs(diff);
+    } else if constexpr (kMetric == HistogramMetric::kL2) {
+      total += diff * diff;
+    } else if constexpr (kMetric == HistogramMetric::kChiSquare) {
+      // a + b == 0 implies diff == 0, so the floor only avoids 0 / 0.
+      const Lanes floor = Lanes{} + std::numeric_limits<float>::min();
+      const Lanes sum = x + q;
+      total += diff * diff / Select(sum > floor, sum, floor);
+    } else {
+      total += Select(x < q, x, q);
+    }
   }
-  for (int l = 0; l < kLanes; ++l) {
-    out[l] = kMetric == HistogramMetric::kIntersection ? 1.0f - total[l] : total[l];
+  if constexpr (kMetric == HistogramMetric::kIntersection) total = 1.0f - total;
+  return total;
+}
+
+template <HistogramMetric kMetric>
+[[gnu::always_inline]] inline void ScanBlocks(const float* blocks, std::size_t count,
+                                              const float* query, float* out) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const Lanes d = BlockDistances<kMetric>(blocks + i * kLanes * kBins, query);
+    std::memcpy(out + i * kLanes, &d, sizeof d);
   }
 }
 
-template <HistogramMetric kMetric, int kBinStride, int kLaneStride>
-void ScanBlocks(const float* data, std::size_t blocks, std::size_t block_floats, const float* query,
-                float* out) {
-  for (std::size_t i = 0; i < blocks; ++i) {
-    BlockDistances<kMetric, kBinStride, kLaneStride>(data + i * block_floats, query,
-                                                     out + i * kLanes);
-  }
-}
-
-// Distances of `blocks` blocks; compiled for AVX2 as well, chosen at run time.
-template <int kBinStride, int kLaneStride>
+// Distances of `count` bin-major blocks; compiled for AVX2 as well, chosen at run time.
 __attribute__((target_clones("avx2", "default"))) void Scan(HistogramMetric metric,
-                                                            const float* data, std::size_t blocks,
+                                                            const float* blocks, std::size_t count,
                                                             const float* query, float* out) {
-  constexpr std::size_t kBlockFloats = kLanes * kBins;
   switch (metric) {
     case HistogramMetric::kL1:
-      return ScanBlocks<HistogramMetric::kL1, kBinStride, kLaneStride>(data, blocks, kBlockFloats,
-                                                                       query, out);
+      return ScanBlocks<HistogramMetric::kL1>(blocks, count, query, out);
     case HistogramMetric::kL2:
-      return ScanBlocks<HistogramMetric::kL2, kBinStride, kLaneStride>(data, blocks, kBlockFloats,
-                                                                       query, out);
+      return ScanBlocks<HistogramMetric::kL2>(blocks, count, query, out);
     case HistogramMetric::kChiSquare:
-      return ScanBlocks<HistogramMetric::kChiSquare, kBinStride, kLaneStride>(
-          data, blocks, kBlockFloats, query, out);
+      return ScanBlocks<HistogramMetric::kChiSquare>(blocks, count, query, out);
     case HistogramMetric::kIntersection:
-      return ScanBlocks<HistogramMetric::kIntersection, kBinStride, kLaneStride>(
-          data, blocks, kBlockFloats, query, out);
+      return ScanBlocks<HistogramMetric::kIntersection>(blocks, count, query, out);
   }
 }
 
@@ -90,21 +99,33 @@ std::vector<Neighbor> SelectNearest(const float* distances, std::span<const std:
   };
   std::vector<Entry> best;
   best.reserve(std::min<std::size_t>(ids.size(), static_cast<std::size_t>(k)) + 1);
-  for (std::size_t i = 0; i < ids.size(); ++i) {
+  float worst = std::numeric_limits<float>::infinity();  // k-th best distance once full
+  auto consider = [&](std::size_t i) {
     const float d = distances[i];
     const std::int64_t id = ids[i];
-    // Most rows fail this test once the buffer is full.
     if (best.size() == static_cast<std::size_t>(k) &&
         !Before(d, id, best.back().distance, best.back().id)) {
-      continue;
+      return;
     }
-    if (exclude.has_value() && id == *exclude) continue;
+    if (exclude.has_value() && id == *exclude) return;
     auto at = std::upper_bound(
         best.begin(), best.end(), Entry{d, id},
         [](const Entry& a, const Entry& b) { return Before(a.distance, a.id, b.distance, b.id); });
     best.insert(at, Entry{d, id});
     if (best.size() > static_cast<std::size_t>(k)) best.pop_back();
+    if (best.size() == static_cast<std::size_t>(k)) worst = best.back().distance;
+  };
+  // Whole blocks are skipped on one (vectorised) minimum: once the buffer is full, nearly every
+  // block lies entirely above the current k-th distance.
+  const std::size_t count = ids.size();
+  std::size_t i = 0;
+  for (; i + kLanes <= count; i += kLanes) {
+    float block_min = distances[i];
+    for (int l = 1; l < kLanes; ++l) block_min = std::min(block_min, distances[i + l]);
+    if (block_min > worst) continue;
+    for (int l = 0; l < kLanes; ++l) consider(i + l);
   }
+  for (; i < count; ++i) consider(i);
   std::vector<Neighbor> result;
   result.reserve(best.size());
   for (const Entry& e : best) {
@@ -129,15 +150,19 @@ std::vector<Neighbor> NearestHistograms(std::span<const float> histograms,
   if (k <= 0 || count == 0) return {};
   float q[kBins];
   ToFloat(query, q);
-  const std::size_t full_blocks = count / kLanes;
+  // Row-major input is transposed block by block into the bin-major layout the kernel reads.
+  const std::size_t blocks = (count + kLanes - 1) / kLanes;
   thread_local std::vector<float> distances;
-  distances.resize(full_blocks * kLanes + kLanes);
-  Scan<1, kBins>(metric, histograms.data(), full_blocks, q, distances.data());
-  if (count > full_blocks * kLanes) {
-    // The tail, padded to a whole block.
-    float tail[kLanes * kBins] = {};
-    std::copy(histograms.begin() + full_blocks * kLanes * kBins, histograms.end(), tail);
-    Scan<1, kBins>(metric, tail, 1, q, distances.data() + full_blocks * kLanes);
+  distances.resize(blocks * kLanes);
+  float block[kLanes * kBins];
+  for (std::size_t i = 0; i < blocks; ++i) {
+    std::fill(std::begin(block), std::end(block), 0.0f);
+    const std::size_t rows = std::min<std::size_t>(kLanes, count - i * kLanes);
+    for (std::size_t r = 0; r < rows; ++r) {
+      for (int b = 0; b < kBins; ++b)
+        block[b * kLanes + r] = histograms[(i * kLanes + r) * kBins + b];
+    }
+    Scan(metric, block, 1, q, distances.data() + i * kLanes);
   }
   return SelectNearest(distances.data(), ids, k, metric, exclude);
 }
@@ -187,7 +212,7 @@ std::vector<Neighbor> HistogramIndex::Search(const Histogram& query, int k, Hist
   distances.resize(blocks * kBlockRows);
   // Padding lanes of the last block are scanned but never selected: SelectNearest reads only
   // the first ids_.size() distances.
-  Scan<kBlockRows, 1>(metric, blocks_.data(), blocks, q, distances.data());
+  Scan(metric, blocks_.data(), blocks, q, distances.data());
   return SelectNearest(distances.data(), ids_, k, metric, exclude);
 }
 

@@ -39,7 +39,7 @@ class HistogramIndex {
  public:
   // Histograms are stored in blocks of kBlockRows: bin-major within a block, so the distance
   // loop runs across kBlockRows clips at once.
-  static constexpr int kBlockRows = 16;
+  static constexpr int kBlockRows = 8;
 
   // AlreadyExists if `id` is present.
   absl::Status Add(std::int64_t id, const Histogram& histogram);
