@@ -5,6 +5,7 @@
 #include <grpcpp/support/channel_arguments.h>
 
 #include <cstdlib>
+#include <utility>
 
 #include "absl/status/status.h"
 
@@ -25,7 +26,10 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> CreateChannel(const ChannelOption
   // A failed connection re-resolves the name; the DNS resolver's default spacing of
   // re-resolutions would otherwise hold back the reconnect for seconds.
   args.SetInt(GRPC_ARG_DNS_MIN_TIME_BETWEEN_RESOLUTIONS_MS, 200);
-  return grpc::CreateCustomChannel(options.target, grpc::InsecureChannelCredentials(), args);
+  absl::StatusOr<ChannelSecurity> security = MakeChannelSecurity(options.security);
+  if (!security.ok()) return security.status();
+  return grpc::experimental::CreateCustomChannelWithInterceptors(
+      options.target, security->credentials, args, std::move(security->interceptors));
 }
 
 std::string ResolveServerAddress(absl::string_view flag_value) {

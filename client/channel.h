@@ -12,6 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "client/channel_credentials.h"
 
 namespace motionq::client {
 
@@ -21,10 +22,13 @@ inline constexpr absl::string_view kDefaultServerAddress = "127.0.0.1:50051";
 struct ChannelOptions {
   // "host:port" (any gRPC target string, e.g. "dns:///motionq.example:50051").
   std::string target = std::string(kDefaultServerAddress);
+  // TLS files and bearer token (client/channel_credentials.h); empty: plaintext, no token.
+  ChannelSecurityOptions security;
 };
 
 // Creates a channel without connecting: connection errors surface on the first call.
-// INVALID_ARGUMENT for an empty target.
+// INVALID_ARGUMENT for an empty target or an inconsistent security set; NOT_FOUND or
+// PERMISSION_DENIED for a TLS file that cannot be read.
 absl::StatusOr<std::shared_ptr<grpc::Channel>> CreateChannel(const ChannelOptions& options);
 
 // The server address to use: `flag_value` if non-empty, else $MOTIONQ_SERVER if set and

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -27,6 +28,10 @@ const std::vector<FlagSpec>& GlobalFlags() {
        "server address (default: $MOTIONQ_SERVER, else 127.0.0.1:50051)"},
       {"json", '\0', "", "print one JSON object instead of text"},
       {"deadline", '\0', "SECONDS", "time limit of each call, retries included"},
+      {"token", '\0', "TOKEN", "bearer token sent with every call (default: $MOTIONQ_TOKEN)"},
+      {"ca-file", '\0', "PEM", "use TLS, trusting this CA (default: $MOTIONQ_CA_FILE)"},
+      {"cert", '\0', "PEM", "client certificate for mutual TLS (default: $MOTIONQ_CERT)"},
+      {"key", '\0', "PEM", "its private key (default: $MOTIONQ_KEY)"},
       {"help", 'h', "", "show this help and exit"},
   };
   return *flags;
@@ -226,12 +231,27 @@ int RunMotionq(const std::vector<std::string>& args, std::ostream& out, std::ost
   client::ClientOptions options;
   options.deadline = command->default_deadline;
   absl::StatusOr<double> deadline_seconds = parsed->GetDouble("deadline", 0, 0.001, 86400);
+  if (!deadline_seconds.ok()) {
+    return PrintUsageError(*command, err, deadline_seconds.status().message());
+  }
+  const auto flag_or_env = [&](const char* flag, const char* variable) {
+    if (parsed->Has(flag)) return parsed->Get(flag);
+    const char* value = std::getenv(variable);
+    return std::string(value != nullptr ? value : "");
+  };
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-      client::CreateChannel({.target = server});
-  if (!deadline_seconds.ok() || !channel.ok()) {
-    return PrintUsageError(
-        *command, err,
-        !deadline_seconds.ok() ? deadline_seconds.status().message() : channel.status().message());
+      client::CreateChannel({.target = server,
+                             .security = {.token = flag_or_env("token", "MOTIONQ_TOKEN"),
+                                          .ca_file = flag_or_env("ca-file", "MOTIONQ_CA_FILE"),
+                                          .cert_file = flag_or_env("cert", "MOTIONQ_CERT"),
+                                          .key_file = flag_or_env("key", "MOTIONQ_KEY")}});
+  if (absl::IsInvalidArgument(channel.status())) {
+    return PrintUsageError(*command, err, channel.status().message());
+  }
+  if (!channel.ok()) {
+    err << "motionq: " << absl::StatusCodeToString(channel.status().code()) << ": "
+        << channel.status().message() << "\n";
+    return ExitCodeFor(channel.status());
   }
   if (parsed->Has("deadline")) options.deadline = absl::Seconds(*deadline_seconds);
   client::Client client(*std::move(channel), options);

@@ -262,6 +262,8 @@ TEST_F(CliTest, StatsAndHealth) {
   // The server address may also come from the environment, and --server may precede the command.
   const CliResult from_env = RunCli({"health"}, {{"MOTIONQ_SERVER", server_->address()}});
   EXPECT_EQ(from_env.exit_code, 0) << from_env.err;
+  // A token rides along on every call (this server does not ask for one).
+  EXPECT_EQ(Run({"health", "--token", "secret-token"}).exit_code, 0);
   const CliResult before = RunCli({"--server", server_->address(), "--json", "health"});
   EXPECT_EQ(before.out, "{\"status\":\"SERVING\"}\n");
 }
@@ -459,6 +461,18 @@ TEST(CliUsageTest, BadArgumentsPrintUsageAndExitTwo) {
     EXPECT_NE(result.err.find("Usage: motionq"), std::string::npos) << joined << result.err;
     EXPECT_TRUE(result.out.empty()) << joined;
   }
+}
+
+TEST(CliUsageTest, SecurityFlagsAreCheckedBeforeAnyCall) {
+  const CliResult missing_ca = RunCli({"health", "--ca-file", "/nonexistent/ca.pem"});
+  EXPECT_EQ(missing_ca.exit_code, 15) << missing_ca.err;  // 10 + NOT_FOUND
+  EXPECT_NE(missing_ca.err.find("--ca-file /nonexistent/ca.pem"), std::string::npos)
+      << missing_ca.err;
+  const CliResult from_env = RunCli({"health"}, {{"MOTIONQ_CA_FILE", "/nonexistent/ca.pem"}});
+  EXPECT_EQ(from_env.exit_code, 15) << from_env.err;
+  const CliResult half_pair = RunCli({"health", "--cert", "client.pem"});
+  EXPECT_EQ(half_pair.exit_code, 2) << half_pair.err;
+  EXPECT_NE(half_pair.err.find("--cert and --key"), std::string::npos) << half_pair.err;
 }
 
 TEST(CliUsageTest, UnreachableServerFailsClearlyWithinTheDeadline) {
