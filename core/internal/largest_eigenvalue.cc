@@ -7,7 +7,7 @@
 namespace motionq::internal {
 namespace {
 
-constexpr int kSteps = 4;  // Krylov dimension per cycle
+constexpr int kSteps = 3;  // Krylov dimension per cycle
 constexpr int kMaxCycles = 200;
 constexpr double kResidualTolerance = 1e-5;  // relative to the Ritz value
 

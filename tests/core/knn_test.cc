@@ -99,3 +99,28 @@ TEST(KnnTest, ExcludeRemoveAndSmallK) {
 
 }  // namespace
 }  // namespace motionq
+
+namespace motionq {
+namespace {
+
+TEST(KnnTest, RowMajorArrayScanEqualsTheIndex) {
+  std::mt19937_64 rng(23);
+  std::vector<float> rows;
+  std::vector<std::int64_t> ids;
+  HistogramIndex index;
+  for (int i = 0; i < 37; ++i) {  // not a multiple of the block size
+    const Histogram h = RandomHistogram(rng);
+    for (double bin : h) rows.push_back(static_cast<float>(bin));
+    ids.push_back(1000 - i);
+    ASSERT_TRUE(index.Add(ids.back(), h).ok());
+  }
+  for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
+                                 HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
+    const Histogram query = RandomHistogram(rng);
+    EXPECT_EQ(NearestHistograms(rows, ids, query, 5, metric, ids[3]),
+              index.Search(query, 5, metric, ids[3]));
+  }
+}
+
+}  // namespace
+}  // namespace motionq
