@@ -15,6 +15,10 @@ services:
       MOTIONQ_LISTEN: 0.0.0.0:50051
       MOTIONQ_DB: /data/motionq.db
       MOTIONQ_LOG_LEVEL: ${MOTIONQ_LOG_LEVEL:-info}
+      # The server refuses a non-loopback bind without TLS and tokens unless told otherwise; inside
+      # the container it must bind 0.0.0.0, and the port below is published on loopback only.
+      # Publishing it further? Set MOTIONQ_TLS_CERT, MOTIONQ_TLS_KEY, MOTIONQ_TOKENS_FILE and "off".
+      MOTIONQ_INSECURE: ${MOTIONQ_INSECURE:-on}
     ports:
       - "${MOTIONQ_PUBLISH:-127.0.0.1:50051}:50051"
     volumes:
