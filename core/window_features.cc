@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -32,19 +33,35 @@ struct PartData {
 // the torso (a walk covers ~100 units/s); per frame, it would depend on the rate.
 constexpr double kVelocityTimeUnit = 1.0 / 120.0;
 
-// How one output column is derived from its motion channel, with its running state.
-struct ColumnTransform {
+// Where one motion channel goes: frame f of its output column is at out[f * stride].
+struct ColumnTarget {
   int channel = 0;
-  double* out = nullptr;  // frame 0 of the output column; frame f at out[f * stride]
+  double* out = nullptr;
   Eigen::Index stride = 0;
-  bool unwrap = false;    // remove full-turn jumps so consecutive values differ < half a turn
-  bool velocity = false;  // backward difference; frame 0 takes frame 1's velocity
-  double previous_raw = 0;
-  double offset = 0;     // accumulated unwrapping correction
-  double reference = 0;  // first value, subtracted when centring (keeps running sums small)
 };
 
+// Running state of one output column.
+struct ColumnState {
+  double previous_raw = 0;
+  double offset = 0;     // accumulated unwrapping correction
+  double reference = 0;  // frame 0's value, subtracted when centring (keeps running sums small)
+};
+
+// The first non-finite value among `targets` in `row`, as an error.
+absl::Status NonFiniteError(const double* row, int frame, std::span<const ColumnTarget> targets) {
+  for (const ColumnTarget& t : targets) {
+    if (!std::isfinite(row[t.channel])) {
+      return absl::InvalidArgumentError(absl::StrCat("motion value at frame ", frame + 1,
+                                                     ", channel ", t.channel, " is not finite"));
+    }
+  }
+  return absl::InternalError("non-finite value not found again");
+}
+
 // One pass over the frames in storage order (the motion is row-major), writing every part.
+// Columns are grouped by transform (plain, unwrapped angle, velocity) so that the per-value
+// loops carry no per-column branches: this pass touches every value once and used to cost as
+// much as all the eigen-solves.
 absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
                            FeatureVariant variant, std::array<PartData, kBodyPartCount>& out) {
   const int frames = motion.frame_count();
@@ -55,56 +72,101 @@ absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
   const double period = motion.angle_unit == AngleUnit::kDegrees ? 360.0 : 2 * std::numbers::pi;
   const double velocity_scale = motion.fps * kVelocityTimeUnit;
   const bool centered = IsCentered(variant);
-  std::vector<ColumnTransform> transforms;
+  // In part order, so that errors name the same channel as a column-by-column scan would.
+  std::vector<ColumnTarget> all, plain, unwrapped, velocity;
   for (int p = 0; p < kBodyPartCount; ++p) {
     out[p].values.resize(frames, static_cast<Eigen::Index>(parts.columns[p].size()));
     for (size_t j = 0; j < parts.columns[p].size(); ++j) {
       const int c = parts.columns[p][j];
-      ColumnTransform t;
-      t.channel = c;
-      t.out = out[p].values.data() + j;
-      t.stride = out[p].values.cols();
-      t.unwrap = variant == FeatureVariant::kCenteredVelocityUnwrapped && is_rotation[c];
-      t.velocity = UsesVelocity(variant) && is_translation[c];
-      transforms.push_back(t);
+      const ColumnTarget t{c, out[p].values.data() + j, out[p].values.cols()};
+      all.push_back(t);
+      if (UsesVelocity(variant) && is_translation[c]) {
+        velocity.push_back(t);
+      } else if (variant == FeatureVariant::kCenteredVelocityUnwrapped && is_rotation[c]) {
+        unwrapped.push_back(t);
+      } else {
+        plain.push_back(t);
+      }
     }
   }
+  std::vector<ColumnState> plain_state(plain.size()), unwrapped_state(unwrapped.size()),
+      velocity_state(velocity.size());
   for (int f = 0; f < frames; ++f) {
     const double* row = motion.values.data() + static_cast<size_t>(f) * channels;
-    for (ColumnTransform& t : transforms) {
-      const double raw = row[t.channel];
-      if (!std::isfinite(raw)) {
-        return absl::InvalidArgumentError(absl::StrCat("motion value at frame ", f + 1,
-                                                       ", channel ", t.channel, " is not finite"));
+    bool finite = true;
+    for (const ColumnTarget& t : all) finite &= std::isfinite(row[t.channel]);
+    if (!finite) return NonFiniteError(row, f, all);
+    const Eigen::Index at = f;
+    for (size_t i = 0; i < plain.size(); ++i) {
+      const double raw = row[plain[i].channel];
+      if (f == 0 && centered) plain_state[i].reference = raw;
+      plain[i].out[at * plain[i].stride] = raw - plain_state[i].reference;
+    }
+    for (size_t i = 0; i < unwrapped.size(); ++i) {
+      ColumnState& s = unwrapped_state[i];
+      const double raw = row[unwrapped[i].channel];
+      if (f == 0) {
+        s.reference = raw;  // unwrapping implies centring
+      } else {
+        const double jump = raw - s.previous_raw;
+        if (std::abs(jump) > 0.5 * period) s.offset -= period * std::round(jump / period);
       }
-      double value = raw;
-      if (t.unwrap) {
-        if (f > 0) {
-          const double jump = raw - t.previous_raw;
-          if (std::abs(jump) > 0.5 * period) t.offset -= period * std::round(jump / period);
-        }
-        value = raw + t.offset;
-      }
-      if (t.velocity) {
-        value = f == 0 ? 0.0 : (raw - t.previous_raw) * velocity_scale;
-        if (f == 1) t.out[0] = value - t.reference;
-      }
-      t.previous_raw = raw;
-      if (centered) {
-        if (f == 0) t.reference = value;
-        value -= t.reference;
-      }
-      t.out[f * t.stride] = value;
+      s.previous_raw = raw;
+      unwrapped[i].out[at * unwrapped[i].stride] = raw + s.offset - s.reference;
+    }
+    // The backward difference needs a previous frame: frame 0 takes frame 1's velocity.
+    for (size_t i = 0; i < velocity.size(); ++i) {
+      ColumnState& s = velocity_state[i];
+      const double raw = row[velocity[i].channel];
+      const double value = f == 0 ? 0.0 : (raw - s.previous_raw) * velocity_scale;
+      if (f == 1) velocity[i].out[0] = value;
+      s.previous_raw = raw;
+      velocity[i].out[at * velocity[i].stride] = value;
     }
   }
   return absl::OkStatus();
 }
 
-// Running sums of x x^T (lower triangle) and x over the frames seen so far.
+// Running sums of x x^T and x over the frames seen so far.
 struct RunningSums {
   ColMatrix gram;
   Eigen::VectorXd sum;
 };
+
+// Adds the outer products and the sum of `rows` consecutive rows of the row-major frames x d
+// matrix `x` to `sums`. Both triangles: full columns vectorise without remainder loops, which
+// beats halving the work (and Eigen's blocked rank update, packing included, at d <= 24).
+// Four frames per pass over the Gram matrix quarter its loads and stores.
+__attribute__((target_clones("avx2", "default"))) void AddFrames(const double* __restrict x,
+                                                                 int rows, int d,
+                                                                 double* __restrict gram,
+                                                                 double* __restrict sum) {
+  constexpr int kBlock = 4;
+  int f = 0;
+  for (; f + kBlock <= rows; f += kBlock) {
+    const double* r0 = x + static_cast<std::ptrdiff_t>(f) * d;
+    const double* r1 = r0 + d;
+    const double* r2 = r1 + d;
+    const double* r3 = r2 + d;
+    for (int j = 0; j < d; ++j) {
+      double* column = gram + static_cast<std::ptrdiff_t>(j) * d;
+      const double a0 = r0[j], a1 = r1[j], a2 = r2[j], a3 = r3[j];
+      for (int i = 0; i < d; ++i) {
+        column[i] += (r0[i] * a0 + r1[i] * a1) + (r2[i] * a2 + r3[i] * a3);
+      }
+    }
+    for (int i = 0; i < d; ++i) sum[i] += (r0[i] + r1[i]) + (r2[i] + r3[i]);
+  }
+  for (; f < rows; ++f) {
+    const double* row = x + static_cast<std::ptrdiff_t>(f) * d;
+    for (int j = 0; j < d; ++j) {
+      double* column = gram + static_cast<std::ptrdiff_t>(j) * d;
+      const double xj = row[j];
+      for (int i = 0; i < d; ++i) column[i] += row[i] * xj;
+    }
+    for (int i = 0; i < d; ++i) sum[i] += row[i];
+  }
+}
 
 // Sigma1 / sqrt(n) of every window of one part, from prefix sums: the window [s, e) has
 // Gram = P(e) - P(s). Snapshots P(s) wait in a ring until their window ends.
@@ -119,15 +181,15 @@ void PartFeatures(const RowMatrixXd& x, const WindowGeometry& geometry, bool cen
     snapshot.sum.setZero(d);
   }
   RunningSums running{ColMatrix::Zero(d, d), Eigen::VectorXd::Zero(d)};
-  ColMatrix window_matrix(d, d);
+  Eigen::MatrixXd window_matrix(d, d);
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
   internal::LargestEigenvalueSolver solver(d);
 
   int position = 0;
   auto advance_to = [&](int frame) {
     if (frame > position) {
-      auto block = x.middleRows(position, frame - position);
-      running.gram.selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
-      running.sum.noalias() += block.colwise().sum().transpose();
+      AddFrames(x.row(position).data(), frame - position, d, running.gram.data(),
+                running.sum.data());
       position = frame;
     }
   };
@@ -138,19 +200,16 @@ void PartFeatures(const RowMatrixXd& x, const WindowGeometry& geometry, bool cen
     while (next_start < window_count && next_start * geometry.stride_frames <= end) {
       advance_to(next_start * geometry.stride_frames);
       RunningSums& snapshot = ring[next_start % ring_size];
-      snapshot.gram.triangularView<Eigen::Lower>() = running.gram;
+      snapshot.gram = running.gram;
       snapshot.sum = running.sum;
       ++next_start;
     }
     advance_to(end);
     const RunningSums& start = ring[k % ring_size];
-    const double n = geometry.window_frames;
-    window_matrix.triangularView<Eigen::Lower>() = (running.gram - start.gram) * (1.0 / n);
-    if (centered) {
-      const Eigen::VectorXd mean = (running.sum - start.sum) * (1.0 / n);
-      window_matrix.selfadjointView<Eigen::Lower>().rankUpdate(mean, -1.0);
-    }
-    window_matrix.triangularView<Eigen::StrictlyUpper>() = window_matrix.transpose();
+    const double inverse_n = 1.0 / geometry.window_frames;
+    if (centered) mean = (running.sum - start.sum) * inverse_n;
+    window_matrix = (running.gram - start.gram) * inverse_n;
+    if (centered) window_matrix.noalias() -= mean * mean.transpose();
     features(k, column) = std::sqrt(std::max(0.0, solver.Solve(window_matrix)));
   }
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace motionq::internal {
 namespace {
@@ -14,6 +15,31 @@ constexpr double kResidualTolerance = 1e-5;  // relative to the Ritz value
 // The Krylov projection, padded to kSteps x kSteps when the space is smaller: fixed-size
 // solvers are several times faster than dynamic ones at this size.
 using Small = Eigen::Matrix<double, kSteps, kSteps>;
+
+// y = A x for the column-major d x d `a`: the products are most of the solver's work, and
+// Eigen's general kernel for baseline x86-64 takes about twice the instructions of this loop's
+// AVX2 clone at d <= 24.
+__attribute__((target_clones("avx2", "default"))) void MatrixTimesVector(const double* __restrict a,
+                                                                         int d,
+                                                                         const double* __restrict x,
+                                                                         double* __restrict y) {
+  for (int i = 0; i < d; ++i) y[i] = 0;
+  // Four columns per pass over y quarter its loads and stores.
+  int j = 0;
+  for (; j + 4 <= d; j += 4) {
+    const double* c0 = a + static_cast<std::ptrdiff_t>(j) * d;
+    const double* c1 = c0 + d;
+    const double* c2 = c1 + d;
+    const double* c3 = c2 + d;
+    for (int i = 0; i < d; ++i) {
+      y[i] += (c0[i] * x[j] + c1[i] * x[j + 1]) + (c2[i] * x[j + 2] + c3[i] * x[j + 3]);
+    }
+  }
+  for (; j < d; ++j) {
+    const double* column = a + static_cast<std::ptrdiff_t>(j) * d;
+    for (int i = 0; i < d; ++i) y[i] += column[i] * x[j];
+  }
+}
 
 }  // namespace
 
@@ -43,11 +69,14 @@ double LargestEigenvalueSolver::Solve(const Eigen::MatrixXd& matrix) {
     double residual_norm = 0;
     for (; k < steps; ++k) {
       Eigen::VectorXd& w = product_;
-      w.noalias() = matrix * basis_.col(k);
+      MatrixTimesVector(matrix.data(), d, basis_.col(k).data(), w.data());
       ++last_products_;
       alpha[k] = basis_.col(k).dot(w);
       // Full re-orthogonalisation: cheap at this size and keeps the small problem exact.
-      w.noalias() -= basis_.leftCols(k + 1) * (basis_.leftCols(k + 1).transpose() * w);
+      // Fixed capacity: a dynamic temporary here was a heap allocation per product.
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSteps, 1> overlaps =
+          basis_.leftCols(k + 1).transpose() * w;
+      w.noalias() -= basis_.leftCols(k + 1) * overlaps;
       residual_norm = w.norm();
       beta[k] = residual_norm;
       if (!(residual_norm > 1e-14 * std::max(1.0, std::abs(alpha[k])))) {
@@ -63,7 +92,15 @@ double LargestEigenvalueSolver::Solve(const Eigen::MatrixXd& matrix) {
     Small t = Small::Zero();
     for (int i = 0; i < kSteps; ++i) t(i, i) = i < k ? alpha[i] : pad;
     for (int i = 0; i + 1 < k; ++i) t(i + 1, i) = t(i, i + 1) = beta[i];
-    small.compute(t);
+    // The closed form is accurate enough (the Ritz value needs ~1e-7, the vector is only the
+    // next start) and much cheaper than the iterative solver, which cost as much as all the
+    // matrix-vector products. A padded, invariant space (rare) keeps the iterative solver:
+    // its Ritz values are exact, e.g. 0 for a zero matrix.
+    if (k == kSteps) {
+      small.computeDirect(t);
+    } else {
+      small.compute(t);
+    }
     const int top = kSteps - 1;  // eigenvalues are sorted ascending
     ritz = small.eigenvalues()[top];
     const auto s = small.eigenvectors().col(top);
