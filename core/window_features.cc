@@ -33,35 +33,31 @@ struct PartData {
 // the torso (a walk covers ~100 units/s); per frame, it would depend on the rate.
 constexpr double kVelocityTimeUnit = 1.0 / 120.0;
 
-// Where one motion channel goes: frame f of its output column is at out[f * stride].
-struct ColumnTarget {
+// One output column: its motion channel, where its next frame goes, and its running state.
+struct Column {
   int channel = 0;
-  double* out = nullptr;
+  double* out = nullptr;  // advanced by `stride` per frame
   Eigen::Index stride = 0;
-};
-
-// Running state of one output column.
-struct ColumnState {
   double previous_raw = 0;
   double offset = 0;     // accumulated unwrapping correction
   double reference = 0;  // frame 0's value, subtracted when centring (keeps running sums small)
 };
 
-// The first non-finite value among `targets` in `row`, as an error.
-absl::Status NonFiniteError(const double* row, int frame, std::span<const ColumnTarget> targets) {
-  for (const ColumnTarget& t : targets) {
-    if (!std::isfinite(row[t.channel])) {
-      return absl::InvalidArgumentError(absl::StrCat("motion value at frame ", frame + 1,
-                                                     ", channel ", t.channel, " is not finite"));
+// The first non-finite value among `channels` in `row`, as an error.
+absl::Status NonFiniteError(const double* row, int frame, std::span<const int> channels) {
+  for (int c : channels) {
+    if (!std::isfinite(row[c])) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("motion value at frame ", frame + 1, ", channel ", c, " is not finite"));
     }
   }
   return absl::InternalError("non-finite value not found again");
 }
 
 // One pass over the frames in storage order (the motion is row-major), writing every part.
-// Columns are grouped by transform (plain, unwrapped angle, velocity) so that the per-value
-// loops carry no per-column branches: this pass touches every value once and used to cost as
-// much as all the eigen-solves.
+// Columns are grouped by transform (plain, unwrapped angle, velocity), and their state starts
+// at frame 0, so that the per-value loops carry no per-column or first-frame branches: this
+// pass touches every value and used to cost as much as all the eigen-solves.
 absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
                            FeatureVariant variant, std::array<PartData, kBodyPartCount>& out) {
   const int frames = motion.frame_count();
@@ -71,57 +67,60 @@ absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
   for (int c : parts.rotation_columns) is_rotation[c] = 1;
   const double period = motion.angle_unit == AngleUnit::kDegrees ? 360.0 : 2 * std::numbers::pi;
   const double velocity_scale = motion.fps * kVelocityTimeUnit;
-  const bool centered = IsCentered(variant);
+  const double* first_row = motion.values.data();
   // In part order, so that errors name the same channel as a column-by-column scan would.
-  std::vector<ColumnTarget> all, plain, unwrapped, velocity;
+  std::vector<int> used;
+  std::vector<Column> plain, unwrapped, velocity;
   for (int p = 0; p < kBodyPartCount; ++p) {
     out[p].values.resize(frames, static_cast<Eigen::Index>(parts.columns[p].size()));
     for (size_t j = 0; j < parts.columns[p].size(); ++j) {
       const int c = parts.columns[p][j];
-      const ColumnTarget t{c, out[p].values.data() + j, out[p].values.cols()};
-      all.push_back(t);
+      Column column{.channel = c,
+                    .out = out[p].values.data() + j,
+                    .stride = out[p].values.cols(),
+                    .previous_raw = first_row[c]};
+      used.push_back(c);
       if (UsesVelocity(variant) && is_translation[c]) {
-        velocity.push_back(t);
+        velocity.push_back(column);
       } else if (variant == FeatureVariant::kCenteredVelocityUnwrapped && is_rotation[c]) {
-        unwrapped.push_back(t);
+        column.reference = first_row[c];
+        unwrapped.push_back(column);
       } else {
-        plain.push_back(t);
+        if (IsCentered(variant)) column.reference = first_row[c];
+        plain.push_back(column);
       }
     }
   }
-  std::vector<ColumnState> plain_state(plain.size()), unwrapped_state(unwrapped.size()),
-      velocity_state(velocity.size());
   for (int f = 0; f < frames; ++f) {
     const double* row = motion.values.data() + static_cast<size_t>(f) * channels;
-    bool finite = true;
-    for (const ColumnTarget& t : all) finite &= std::isfinite(row[t.channel]);
-    if (!finite) return NonFiniteError(row, f, all);
-    const Eigen::Index at = f;
-    for (size_t i = 0; i < plain.size(); ++i) {
-      const double raw = row[plain[i].channel];
-      if (f == 0 && centered) plain_state[i].reference = raw;
-      plain[i].out[at * plain[i].stride] = raw - plain_state[i].reference;
+    // 0 * v is NaN exactly for a non-finite v: a branch-free scan of the whole row, with the
+    // exact check (which skips channels no part uses) only when it fires.
+    double probe = 0;
+    for (int c = 0; c < channels; ++c) probe += 0.0 * row[c];
+    if (probe != 0) {
+      const auto bad = [row](int c) { return !std::isfinite(row[c]); };
+      if (std::any_of(used.begin(), used.end(), bad)) return NonFiniteError(row, f, used);
     }
-    for (size_t i = 0; i < unwrapped.size(); ++i) {
-      ColumnState& s = unwrapped_state[i];
-      const double raw = row[unwrapped[i].channel];
-      if (f == 0) {
-        s.reference = raw;  // unwrapping implies centring
-      } else {
-        const double jump = raw - s.previous_raw;
-        if (std::abs(jump) > 0.5 * period) s.offset -= period * std::round(jump / period);
-      }
-      s.previous_raw = raw;
-      unwrapped[i].out[at * unwrapped[i].stride] = raw + s.offset - s.reference;
+    for (Column& column : plain) {
+      *column.out = row[column.channel] - column.reference;
+      column.out += column.stride;
+    }
+    for (Column& column : unwrapped) {
+      const double raw = row[column.channel];
+      const double jump = raw - column.previous_raw;
+      if (std::abs(jump) > 0.5 * period) column.offset -= period * std::round(jump / period);
+      column.previous_raw = raw;
+      *column.out = raw + column.offset - column.reference;
+      column.out += column.stride;
     }
     // The backward difference needs a previous frame: frame 0 takes frame 1's velocity.
-    for (size_t i = 0; i < velocity.size(); ++i) {
-      ColumnState& s = velocity_state[i];
-      const double raw = row[velocity[i].channel];
-      const double value = f == 0 ? 0.0 : (raw - s.previous_raw) * velocity_scale;
-      if (f == 1) velocity[i].out[0] = value;
-      s.previous_raw = raw;
-      velocity[i].out[at * velocity[i].stride] = value;
+    for (Column& column : velocity) {
+      const double raw = row[column.channel];
+      const double value = (raw - column.previous_raw) * velocity_scale;
+      if (f == 1) column.out[-column.stride] = value;
+      column.previous_raw = raw;
+      *column.out = value;
+      column.out += column.stride;
     }
   }
   return absl::OkStatus();
@@ -136,18 +135,21 @@ struct RunningSums {
 // Adds the outer products and the sum of `rows` consecutive rows of the row-major frames x d
 // matrix `x` to `sums`. Both triangles: full columns vectorise without remainder loops, which
 // beats halving the work (and Eigen's blocked rank update, packing included, at d <= 24).
-// Four frames per pass over the Gram matrix quarter its loads and stores.
+// Four frames per pass over the Gram matrix quarter its loads and stores; `zero_row` (d zeros)
+// pads the last pass, which is cheaper than single-frame passes for the 1 to 3 left over.
 __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* __restrict x,
                                                                  int rows, int d,
+                                                                 const double* __restrict zero_row,
                                                                  double* __restrict gram,
                                                                  double* __restrict sum) {
-  constexpr int kBlock = 4;
-  int f = 0;
-  for (; f + kBlock <= rows; f += kBlock) {
-    const double* r0 = x + static_cast<std::ptrdiff_t>(f) * d;
-    const double* r1 = r0 + d;
-    const double* r2 = r1 + d;
-    const double* r3 = r2 + d;
+  for (int f = 0; f < rows; f += 4) {
+    const auto row = [&](int k) {
+      return f + k < rows ? x + static_cast<std::ptrdiff_t>(f + k) * d : zero_row;
+    };
+    const double* r0 = row(0);
+    const double* r1 = row(1);
+    const double* r2 = row(2);
+    const double* r3 = row(3);
     for (int j = 0; j < d; ++j) {
       double* column = gram + static_cast<std::ptrdiff_t>(j) * d;
       const double a0 = r0[j], a1 = r1[j], a2 = r2[j], a3 = r3[j];
@@ -157,14 +159,19 @@ __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* _
     }
     for (int i = 0; i < d; ++i) sum[i] += (r0[i] + r1[i]) + (r2[i] + r3[i]);
   }
-  for (; f < rows; ++f) {
-    const double* row = x + static_cast<std::ptrdiff_t>(f) * d;
-    for (int j = 0; j < d; ++j) {
-      double* column = gram + static_cast<std::ptrdiff_t>(j) * d;
-      const double xj = row[j];
-      for (int i = 0; i < d; ++i) column[i] += row[i] * xj;
+}
+
+// window = (end_gram - start_gram) / n - mean mean^T, both d x d column-major; `mean` is zero
+// for uncentred features. Formed once per window and part, so worth the AVX2 clone as well.
+__attribute__((target_clones("avx2", "default"))) void WindowMatrix(
+    const double* __restrict end_gram, const double* __restrict start_gram,
+    const double* __restrict mean, int d, double inverse_n, double* __restrict window) {
+  for (int j = 0; j < d; ++j) {
+    const std::ptrdiff_t column = static_cast<std::ptrdiff_t>(j) * d;
+    for (int i = 0; i < d; ++i) {
+      window[column + i] =
+          (end_gram[column + i] - start_gram[column + i]) * inverse_n - mean[i] * mean[j];
     }
-    for (int i = 0; i < d; ++i) sum[i] += row[i];
   }
 }
 
@@ -183,12 +190,13 @@ void PartFeatures(const RowMatrixXd& x, const WindowGeometry& geometry, bool cen
   RunningSums running{ColMatrix::Zero(d, d), Eigen::VectorXd::Zero(d)};
   Eigen::MatrixXd window_matrix(d, d);
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
+  const Eigen::VectorXd zero_row = Eigen::VectorXd::Zero(d);
   internal::LargestEigenvalueSolver solver(d);
 
   int position = 0;
   auto advance_to = [&](int frame) {
     if (frame > position) {
-      AddFrames(x.row(position).data(), frame - position, d, running.gram.data(),
+      AddFrames(x.row(position).data(), frame - position, d, zero_row.data(), running.gram.data(),
                 running.sum.data());
       position = frame;
     }
@@ -208,8 +216,8 @@ void PartFeatures(const RowMatrixXd& x, const WindowGeometry& geometry, bool cen
     const RunningSums& start = ring[k % ring_size];
     const double inverse_n = 1.0 / geometry.window_frames;
     if (centered) mean = (running.sum - start.sum) * inverse_n;
-    window_matrix = (running.gram - start.gram) * inverse_n;
-    if (centered) window_matrix.noalias() -= mean * mean.transpose();
+    WindowMatrix(running.gram.data(), start.gram.data(), mean.data(), d, inverse_n,
+                 window_matrix.data());
     features(k, column) = std::sqrt(std::max(0.0, solver.Solve(window_matrix)));
   }
 }
