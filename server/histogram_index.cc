@@ -15,66 +15,48 @@ bool IndexFilter::Matches(const IndexedClipInfo& clip) const {
   return true;
 }
 
-void SharedHistogramIndex::Reset(std::int64_t codebook_version,
-                                 std::vector<IndexedClipInfo> clips) {
-  std::unique_lock lock(mutex_);
-  codebook_version_ = codebook_version;
-  histograms_.clear();
-  ids_.clear();
-  clips_.clear();
-  row_of_.clear();
-  histograms_.reserve(clips.size() * kSymbolCount);
-  ids_.reserve(clips.size());
-  clips_.reserve(clips.size());
-  row_of_.reserve(clips.size());
-  for (auto& clip : clips) AppendLocked(std::move(clip));
+std::shared_lock<std::shared_mutex> SharedHistogramIndex::ReaderLock() const {
+  { std::lock_guard gate(writer_gate_); }
+  return std::shared_lock(mutex_);
 }
 
-void SharedHistogramIndex::AppendLocked(IndexedClipInfo clip) {
-  if (auto it = row_of_.find(clip.clip_id); it != row_of_.end()) {
-    const std::size_t row = it->second;
-    std::copy(clip.histogram.begin(), clip.histogram.end(),
-              histograms_.begin() + row * kSymbolCount);
-    clips_[row] = std::move(clip);
-    return;
-  }
-  row_of_.emplace(clip.clip_id, ids_.size());
-  ids_.push_back(clip.clip_id);
-  histograms_.insert(histograms_.end(), clip.histogram.begin(), clip.histogram.end());
-  clips_.push_back(std::move(clip));
+void SharedHistogramIndex::Reset(std::int64_t codebook_version,
+                                 std::vector<IndexedClipInfo> clips) {
+  std::lock_guard gate(writer_gate_);
+  std::unique_lock lock(mutex_);
+  codebook_version_ = codebook_version;
+  histograms_ = HistogramIndex();
+  clips_.clear();
+  clips_.reserve(clips.size());
+  for (auto& clip : clips) UpsertLocked(std::move(clip));
+}
+
+void SharedHistogramIndex::UpsertLocked(IndexedClipInfo clip) {
+  const std::int64_t id = clip.clip_id;
+  if (histograms_.Contains(id)) histograms_.Remove(id).IgnoreError();  // replaced just below
+  histograms_.Add(id, clip.histogram).IgnoreError();                   // cannot exist any more
+  clips_.insert_or_assign(id, std::move(clip));
 }
 
 void SharedHistogramIndex::Upsert(IndexedClipInfo clip) {
+  std::lock_guard gate(writer_gate_);
   std::unique_lock lock(mutex_);
-  AppendLocked(std::move(clip));
+  UpsertLocked(std::move(clip));
 }
 
 bool SharedHistogramIndex::Remove(std::int64_t clip_id) {
+  std::lock_guard gate(writer_gate_);
   std::unique_lock lock(mutex_);
-  auto it = row_of_.find(clip_id);
-  if (it == row_of_.end()) return false;
-  const std::size_t row = it->second;
-  const std::size_t last = ids_.size() - 1;
-  row_of_.erase(it);
-  if (row != last) {
-    // Move the last row into the hole so the arrays stay contiguous.
-    std::copy_n(histograms_.begin() + last * kSymbolCount, kSymbolCount,
-                histograms_.begin() + row * kSymbolCount);
-    ids_[row] = ids_[last];
-    clips_[row] = std::move(clips_[last]);
-    row_of_[ids_[row]] = row;
-  }
-  histograms_.resize(last * kSymbolCount);
-  ids_.pop_back();
-  clips_.pop_back();
+  if (clips_.erase(clip_id) == 0) return false;
+  histograms_.Remove(clip_id).IgnoreError();  // present: it mirrors `clips_`
   return true;
 }
 
 std::optional<IndexedClipInfo> SharedHistogramIndex::Find(std::int64_t clip_id) const {
-  std::shared_lock lock(mutex_);
-  auto it = row_of_.find(clip_id);
-  if (it == row_of_.end()) return std::nullopt;
-  return clips_[it->second];
+  std::shared_lock lock = ReaderLock();
+  auto it = clips_.find(clip_id);
+  if (it == clips_.end()) return std::nullopt;
+  return it->second;
 }
 
 std::vector<IndexHit> SharedHistogramIndex::Search(const IndexSearch& search) const {
@@ -83,37 +65,35 @@ std::vector<IndexHit> SharedHistogramIndex::Search(const IndexSearch& search) co
   Histogram query;
   for (int bin = 0; bin < kSymbolCount; ++bin) query[bin] = static_cast<float>(search.query[bin]);
 
-  std::shared_lock lock(mutex_);
+  std::shared_lock lock = ReaderLock();
   std::vector<Neighbor> neighbors;
   if (search.filter.empty()) {
-    neighbors =
-        NearestHistograms(histograms_, ids_, query, search.k, search.metric, search.exclude);
+    neighbors = histograms_.Search(query, search.k, search.metric, search.exclude);
   } else {
     std::vector<float> histograms;
     std::vector<std::int64_t> ids;
-    for (std::size_t row = 0; row < clips_.size(); ++row) {
-      if (!search.filter.Matches(clips_[row])) continue;
-      ids.push_back(ids_[row]);
-      histograms.insert(histograms.end(), histograms_.begin() + row * kSymbolCount,
-                        histograms_.begin() + (row + 1) * kSymbolCount);
+    for (const auto& [id, clip] : clips_) {
+      if (!search.filter.Matches(clip)) continue;
+      ids.push_back(id);
+      histograms.insert(histograms.end(), clip.histogram.begin(), clip.histogram.end());
     }
     neighbors = NearestHistograms(histograms, ids, query, search.k, search.metric, search.exclude);
   }
   std::vector<IndexHit> hits;
   hits.reserve(neighbors.size());
   for (const Neighbor& neighbor : neighbors) {
-    hits.push_back({clips_[row_of_.at(neighbor.id)], neighbor.distance});
+    hits.push_back({clips_.at(neighbor.id), neighbor.distance});
   }
   return hits;
 }
 
 std::size_t SharedHistogramIndex::size() const {
-  std::shared_lock lock(mutex_);
-  return ids_.size();
+  std::shared_lock lock = ReaderLock();
+  return clips_.size();
 }
 
 std::int64_t SharedHistogramIndex::codebook_version() const {
-  std::shared_lock lock(mutex_);
+  std::shared_lock lock = ReaderLock();
   return codebook_version_;
 }
 

@@ -1,19 +1,22 @@
 // The server's in-memory search index: every stored clip's histogram under the active
 // codebook, with the clip fields that searches filter on and that hits report.
 //
-// Histograms live in one contiguous float array scanned by core/knn (NearestHistograms), so an
+// Histograms live in core/knn's HistogramIndex (contiguous bin-major float blocks), so an
 // unfiltered search over 100,000 clips is one vectorised pass. A filtered search first gathers
-// the matching rows, then scans them the same way.
+// the matching clips' histograms, then scans them with NearestHistograms.
 //
 // Thread safety: all methods may be called concurrently. Searches take a shared lock;
 // Upsert/Remove/Reset take an exclusive one, so a search sees the index either before or after
-// a change, never half of it. The index does not talk to storage: the caller updates it after
-// its database write commits, and serialises those updates with the writes themselves, so the
-// index order of changes matches the database's.
+// a change, never half of it. Writers are not starved by a steady stream of searches (glibc's
+// rwlock prefers readers): a writer first takes `writer_gate_`, which new readers pass through. The
+// index does not talk to storage: the caller updates it after its database write commits, and
+// serialises those updates with the writes themselves, so the index order of changes matches the
+// database's.
 #ifndef MOTIONQ_SERVER_HISTOGRAM_INDEX_H_
 #define MOTIONQ_SERVER_HISTOGRAM_INDEX_H_
 
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <shared_mutex>
 #include <string>
@@ -79,15 +82,16 @@ class SharedHistogramIndex {
   std::int64_t codebook_version() const;
 
  private:
-  void AppendLocked(IndexedClipInfo clip);
+  void UpsertLocked(IndexedClipInfo clip);
+  std::shared_lock<std::shared_mutex> ReaderLock() const;
 
+  // Held by a writer from before it waits for `mutex_` until it is done; readers take and
+  // release it before their shared lock, so a waiting writer holds new readers back.
+  mutable std::mutex writer_gate_;
   mutable std::shared_mutex mutex_;
   std::int64_t codebook_version_ = 0;
-  // Row i of `histograms_` (8 floats) and `ids_[i]` belong to `clips_[i]`.
-  std::vector<float> histograms_;
-  std::vector<std::int64_t> ids_;
-  std::vector<IndexedClipInfo> clips_;
-  std::unordered_map<std::int64_t, std::size_t> row_of_;
+  HistogramIndex histograms_;  // the same ids as `clips_`
+  std::unordered_map<std::int64_t, IndexedClipInfo> clips_;
 };
 
 }  // namespace motionq::server
