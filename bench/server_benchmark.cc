@@ -1,0 +1,357 @@
+// motionq-server over loopback, every figure beside a trivial echo RPC measured in the same run
+// (the grpc.health.v1 Check call: no work, no storage, same server, same interceptor).
+//
+//   build-*/bin/server_benchmark [--clips 100000] [--seconds 3] [--latency-calls 5000]
+//                                [--db-dir /dev/shm] [--retain-raw on|off]
+//
+// Set-up (untimed): a MotionqServer in this process over a fresh database in --db-dir (tmpfs
+// by default, so the 100,000 one-transaction-each PutClip calls of the set-up do not wait on
+// fsync), filled through storage::MotionStore with synthetic clips (random per-window features
+// and quantizations under the real default codebook), then the server's index is reloaded.
+//
+// Measured:
+//   latency     one client thread, sequential calls: p50 / p99 of echo, SearchById with
+//               histogram ranking only (RERANK_NONE) and SearchById with the default DTW
+//               re-ranking of the histogram candidates; random query ids.
+//   throughput  4 and 8 client threads for --seconds each: calls per second of the same three.
+//   upload      UploadClip of a 10,000-frame clip (07_01.amc's frames looped and renumbered):
+//               server time from the server's own per-RPC log line, and client round trip;
+//               median of 5 uploads.
+//   memory      VmRSS and VmHWM of this process (server, index, clients) with every clip loaded.
+#include <grpcpp/client_context.h>
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/asf_reader.h"
+#include "core/quantization.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "motionq/v1/ingest.grpc.pb.h"
+#include "motionq/v1/query.grpc.pb.h"
+#include "server/server.h"
+#include "server/server_config.h"
+
+namespace motionq::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Flags {
+  int clips = 100000;
+  double seconds = 3;
+  int latency_calls = 5000;
+  std::string db_dir = "/dev/shm";
+  bool retain_raw = true;
+};
+
+Flags ParseFlags(int argc, char** argv) {
+  Flags flags;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string name = argv[i];
+    const std::string value = argv[i + 1];
+    if (name == "--clips")
+      flags.clips = std::stoi(value);
+    else if (name == "--seconds")
+      flags.seconds = std::stod(value);
+    else if (name == "--latency-calls")
+      flags.latency_calls = std::stoi(value);
+    else if (name == "--db-dir")
+      flags.db_dir = value;
+    else if (name == "--retain-raw")
+      flags.retain_raw = value != "off";
+    else {
+      std::fprintf(stderr, "unknown flag %s\n", name.c_str());
+      std::exit(2);
+    }
+  }
+  return flags;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "cannot read %s\n", path.c_str());
+    std::exit(1);
+  }
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+void Check(const absl::Status& status, const char* what) {
+  if (!status.ok()) {
+    std::fprintf(stderr, "%s: %s\n", what, status.ToString().c_str());
+    std::exit(1);
+  }
+}
+
+// Random clips of 10..40 windows whose features the codebook quantizes, as uploads would be.
+void Populate(MotionEngine& engine, int clips, const std::string& asf) {
+  auto skeleton = ParseAsf(asf);
+  Check(skeleton.status(), "ParseAsf");
+  auto skeleton_id = engine.store().PutSkeleton({"bench", asf, ChannelLayoutOf(*skeleton)});
+  Check(skeleton_id.status(), "PutSkeleton");
+  const auto codebook = engine.codebook();
+  const FeatureConfig& config = codebook->codebook.features();
+  std::mt19937 random(11);
+  std::uniform_int_distribution<int> windows(10, 40);
+  std::lognormal_distribution<double> value(0.0, 1.0);
+  const char* labels[] = {"walk", "run", "jump", "dance", "climb", "balance", "salsa", "kick"};
+  const auto start = Clock::now();
+  for (int i = 0; i < clips; ++i) {
+    FeatureMatrix features(windows(random), 3);
+    for (Eigen::Index r = 0; r < features.rows(); ++r) {
+      for (int c = 0; c < 3; ++c) features(r, c) = value(random);
+    }
+    QuantizedClip quantized = QuantizeFeatures(codebook->codebook, features);
+    storage::NewClip clip;
+    clip.metadata.name = "synthetic_" + std::to_string(i);
+    clip.metadata.label = labels[i % 8];
+    clip.metadata.subject = std::to_string(i % 144);
+    clip.metadata.fps = 120;
+    clip.metadata.frame_count = static_cast<std::int64_t>(features.rows()) * 15 + 45;
+    clip.metadata.skeleton_id = skeleton_id->id;
+    const std::string bytes = "synthetic clip " + std::to_string(i);
+    clip.amc_bytes = bytes;
+    clip.features = std::move(features);
+    clip.window_seconds = config.window_seconds;
+    clip.stride_seconds = config.stride_seconds;
+    clip.quantization =
+        storage::Quantization{codebook->version, quantized.runs, quantized.histogram};
+    Check(engine.store().PutClip(clip).status(), "PutClip");
+  }
+  Check(engine.ReloadIndex(), "ReloadIndex");
+  std::printf("set-up: %d synthetic clips stored and indexed in %.1f s\n", clips,
+              std::chrono::duration<double>(Clock::now() - start).count());
+}
+
+using Call = std::function<bool(std::mt19937&)>;
+
+struct Latency {
+  double p50_us = 0;
+  double p99_us = 0;
+};
+
+Latency MeasureLatency(const Call& call, int calls) {
+  std::mt19937 random(5);
+  for (int i = 0; i < calls / 10; ++i) call(random);  // warm-up
+  std::vector<double> micros;
+  micros.reserve(calls);
+  for (int i = 0; i < calls; ++i) {
+    const auto start = Clock::now();
+    if (!call(random)) {
+      std::fprintf(stderr, "call failed\n");
+      std::exit(1);
+    }
+    micros.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+  }
+  std::sort(micros.begin(), micros.end());
+  return {micros[micros.size() / 2], micros[micros.size() * 99 / 100]};
+}
+
+double MeasureThroughput(const Call& call, int threads, double seconds) {
+  std::atomic<long> done{0};
+  std::atomic<bool> failed{false};
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  std::vector<std::thread> workers;
+  const auto start = Clock::now();
+  for (int t = 0; t < threads; ++t) {
+    workers.emplace_back([&, t] {
+      std::mt19937 random(100 + t);
+      long mine = 0;
+      while (Clock::now() < end) {
+        if (!call(random)) failed = true;
+        ++mine;
+      }
+      done += mine;
+    });
+  }
+  for (std::thread& worker : workers) worker.join();
+  if (failed) {
+    std::fprintf(stderr, "a call failed under load\n");
+    std::exit(1);
+  }
+  return done / std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// 07_01.amc's header, then `frames` frames cycling through its own, renumbered from 1.
+std::string LoopedClip(const std::string& amc, int frames) {
+  std::vector<std::string> bodies;
+  std::string header;
+  std::istringstream in(amc);
+  std::string line;
+  std::string body;
+  bool in_frames = false;
+  while (std::getline(in, line)) {
+    const bool number = !line.empty() && std::all_of(line.begin(), line.end(), [](char c) {
+      return std::isdigit(static_cast<unsigned char>(c)) || c == '\r';
+    });
+    if (number) {
+      if (in_frames) bodies.push_back(body);
+      body.clear();
+      in_frames = true;
+    } else if (in_frames) {
+      body += line + "\n";
+    } else {
+      header += line + "\n";
+    }
+  }
+  if (in_frames) bodies.push_back(body);
+  std::string out = header;
+  for (int f = 0; f < frames; ++f) {
+    out += std::to_string(f + 1) + "\n" + bodies[f % bodies.size()];
+  }
+  return out;
+}
+
+long ProcStatusKb(const char* field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(field, 0) == 0) return std::atol(line.c_str() + std::strlen(field) + 1);
+  }
+  return -1;
+}
+
+int Run(const Flags& flags) {
+  const std::string data = MOTIONQ_TEST_DATA_DIR;
+  const std::filesystem::path dir =
+      std::filesystem::path(flags.db_dir) / ("motionq-server-bench-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+
+  // The server's own per-RPC log lines go to `server_log` (upload server time is read there).
+  std::ostringstream server_log;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(server_log);
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("bench", sink));
+  spdlog::set_level(spdlog::level::warn);
+
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.engine.db_path = (dir / "motionq.db").string();
+  options.engine.default_codebook_path = DefaultCodebookPath();
+  options.engine.retain_raw_amc = flags.retain_raw;
+  auto server = MotionqServer::Start(options);
+  Check(server.status(), "Start");
+  const std::string asf = ReadFile(data + "/07.asf");
+  Populate((*server)->engine(), flags.clips, asf);
+
+  auto channel = grpc::CreateChannel((*server)->address(), grpc::InsecureChannelCredentials());
+  auto health = grpc::health::v1::Health::NewStub(channel);
+  auto query = v1::QueryService::NewStub(channel);
+  auto ingest = v1::IngestService::NewStub(channel);
+  const std::int64_t clip_count = static_cast<std::int64_t>((*server)->engine().index().size());
+
+  const Call echo = [&](std::mt19937&) {
+    grpc::ClientContext context;
+    grpc::health::v1::HealthCheckResponse response;
+    return health->Check(&context, grpc::health::v1::HealthCheckRequest(), &response).ok();
+  };
+  const auto search = [&](v1::Rerank rerank) -> Call {
+    return [&, rerank](std::mt19937& random) {
+      grpc::ClientContext context;
+      v1::SearchByIdRequest request;
+      request.set_clip_id(std::uniform_int_distribution<std::int64_t>(1, clip_count)(random));
+      request.mutable_options()->set_rerank(rerank);
+      v1::SearchResponse response;
+      return query->SearchById(&context, request, &response).ok() && response.hits_size() == 10;
+    };
+  };
+  const std::vector<std::pair<std::string, Call>> calls = {
+      {"echo (health Check)", echo},
+      {"SearchById, histogram only (RERANK_NONE)", search(v1::RERANK_NONE)},
+      {"SearchById, default (DTW re-rank of 32 candidates)", search(v1::RERANK_UNSPECIFIED)},
+  };
+
+  std::printf("\n%d clips indexed; top_k 10, chi-square\n", static_cast<int>(clip_count));
+  std::printf("%-52s %9s %9s %12s %12s\n", "call", "p50 us", "p99 us", "4 thr /s", "8 thr /s");
+  for (const auto& [name, call] : calls) {
+    const Latency latency = MeasureLatency(call, flags.latency_calls);
+    const double four = MeasureThroughput(call, 4, flags.seconds);
+    const double eight = MeasureThroughput(call, 8, flags.seconds);
+    std::printf("%-52s %9.0f %9.0f %12.0f %12.0f\n", name.c_str(), latency.p50_us, latency.p99_us,
+                four, eight);
+    std::fflush(stdout);
+  }
+
+  // Upload: server time from the server's log line for each call.
+  const std::string big = LoopedClip(ReadFile(data + "/07_01.amc"), 10000);
+  spdlog::set_level(spdlog::level::info);
+  std::vector<double> server_ms;
+  std::vector<double> client_ms;
+  const std::regex logged("UploadClip code=OK latency_us=([0-9]+)");
+  for (int i = 0; i < 5; ++i) {
+    server_log.str("");
+    grpc::ClientContext context;
+    v1::UploadClipResponse response;
+    const auto start = Clock::now();
+    auto writer = ingest->UploadClip(&context, &response);
+    v1::UploadClipRequest request;
+    request.mutable_metadata()->set_name("looped_" + std::to_string(i));
+    request.mutable_metadata()->set_asf_text(asf);
+    writer->Write(request);
+    constexpr std::size_t kChunk = 1 << 20;
+    for (std::size_t at = 0; at < big.size(); at += kChunk) {
+      request.set_amc_chunk(big.substr(at, kChunk));
+      writer->Write(request);
+    }
+    writer->WritesDone();
+    const grpc::Status status = writer->Finish();
+    client_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    if (!status.ok() || response.frame_count() != 10000) {
+      std::fprintf(stderr, "upload failed: %s\n", status.error_message().c_str());
+      return 1;
+    }
+    std::smatch match;
+    const std::string log = server_log.str();
+    if (std::regex_search(log, match, logged)) server_ms.push_back(std::stod(match[1]) / 1000);
+  }
+  spdlog::set_level(spdlog::level::warn);
+  std::sort(server_ms.begin(), server_ms.end());
+  std::sort(client_ms.begin(), client_ms.end());
+  std::printf("\nUploadClip, 10,000 frames (%.1f MB of AMC, 1 MiB chunks, raw AMC %s):\n",
+              big.size() / 1e6, flags.retain_raw ? "retained" : "not retained");
+  if (!server_ms.empty()) {
+    std::printf("  server time median %.1f ms (min %.1f, max %.1f)\n",
+                server_ms[server_ms.size() / 2], server_ms.front(), server_ms.back());
+  }
+  std::printf("  client round trip median %.1f ms\n", client_ms[client_ms.size() / 2]);
+
+  std::printf(
+      "\nmemory with %lld clips: VmRSS %.1f MB, VmHWM %.1f MB (server + clients, one "
+      "process)\n",
+      static_cast<long long>((*server)->engine().index().size()), ProcStatusKb("VmRSS:") / 1024.0,
+      ProcStatusKb("VmHWM:") / 1024.0);
+
+  (*server)->Shutdown(std::chrono::seconds(1));
+  (*server)->Wait();
+  server->reset();
+  std::filesystem::remove_all(dir);
+  return 0;
+}
+
+}  // namespace
+}  // namespace motionq::server
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  return motionq::server::Run(motionq::server::ParseFlags(argc, argv));
+}
