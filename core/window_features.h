@@ -13,7 +13,7 @@
 //
 // The largest singular value is computed without an SVD: sigma1^2 is the largest eigenvalue of
 // the d x d Gram matrix, and Gram matrices of consecutive windows come from running (prefix)
-// sums of per-frame outer products, then a warm-started power iteration.
+// sums of per-frame outer products, then a warm-started restarted Lanczos iteration.
 //
 // Functions are pure and thread-safe.
 #ifndef MOTIONQ_CORE_WINDOW_FEATURES_H_
