@@ -137,7 +137,9 @@ echo "image size $((image_size / 1000000)) MB, $(((image_size - base_size) / 100
 # --- 4. run, health, upload, search ----------------------------------------------------------
 server=
 start_container() {
-  pm run -d --name "$container" -p 127.0.0.1::50051 -v "$volume:/data" "$image" >/dev/null
+  # Plain text on 0.0.0.0 inside is allowed explicitly: the port is published on loopback only.
+  pm run -d --name "$container" -p 127.0.0.1::50051 -v "$volume:/data" -e MOTIONQ_INSECURE=on \
+    "$image" >/dev/null
   server=$(pm port "$container" 50051/tcp)
   server=${server/0.0.0.0/127.0.0.1}
   echo "container $container publishes 50051 on $server"
@@ -166,8 +168,9 @@ pm healthcheck run "$container" || fail "the image's HEALTHCHECK reports unhealt
 echo "healthy"
 
 step "upload sample clips from the host"
-# name:asf:amc:label, from tests/data (LF and CRLF files, two skeletons).
-clips=(07_01:07.asf:07_01.amc:walk 09_01:09.asf:09_01.amc:run 16_35:16.asf:16_35.amc:run)
+# name:asf:amc:label, from tests/data (LF and CRLF files, four skeletons).
+clips=(07_01:07.asf:07_01.amc:walk 09_01:09.asf:09_01.amc:run 16_35:16.asf:16_35.amc:run
+  131_07:131.asf:131_07.amc:jump)
 ids=()
 for clip in "${clips[@]}"; do
   IFS=: read -r name asf amc label <<<"$clip"
@@ -194,6 +197,10 @@ echo "hits (id, name, distance): $hits_before"
 others=$(IFS=,; echo "${ids[*]:1}")
 [ "$(json "$hits_before" "sorted(h[0] for h in d) == sorted([$others])")" = true ] ||
   fail "expected the hits to be clips $others, got $hits_before"
+[ "$(json "$hits_before" 'all(a[2] <= b[2] for a, b in zip(d, d[1:]))')" = true ] ||
+  fail "hits are not in increasing distance: $hits_before"
+echo "server log, last lines:"
+pm logs --tail 3 "$container" 2>&1 | sed 's/^/  /'
 
 # --- 5. restart on the same volume -----------------------------------------------------------
 step "stop (SIGTERM), remove the container, start a new one on the same volume"
