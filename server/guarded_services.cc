@@ -1,5 +1,7 @@
 #include "server/guarded_services.h"
 
+#include <algorithm>
+#include <chrono>
 #include <optional>
 
 #include "absl/strings/str_cat.h"
@@ -19,7 +21,11 @@ grpc::Status Guarded(grpc::ServerContext* context, const CallGuards& guards, Rol
     if (!status.ok()) return status;
   }
   if (shape == Shape::kClipStream && guards.uploads != nullptr) {
-    const std::optional<UploadAdmission::Ticket> ticket = guards.uploads->TryAdmit();
+    // The call's own deadline, as time left, bounds the wait too.
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        context->deadline() - std::chrono::system_clock::now());
+    const std::optional<UploadAdmission::Ticket> ticket = guards.uploads->Admit(
+        std::chrono::steady_clock::now() + std::min(guards.upload_wait, left));
     if (!ticket) {
       return {grpc::StatusCode::RESOURCE_EXHAUSTED,
               absl::StrCat("too many uploads in progress (at most ", guards.uploads->limit(),

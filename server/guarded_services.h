@@ -5,8 +5,9 @@
 //    method needs: UNAUTHENTICATED / PERMISSION_DENIED;
 //      read:  QueryService (SearchById, SearchByExample), IngestService.GetClip, .ListClips
 //      write: IngestService.RegisterSkeleton, .UploadClip, .DeleteClip, AdminService (all)
-// 2. for the clip streams (UploadClip, SearchByExample), a place in the UploadAdmission bound:
-//    RESOURCE_EXHAUSTED when it is full. The place is held until the implementation returns.
+// 2. for the clip streams (UploadClip, SearchByExample), a place in the UploadAdmission bound,
+//    waited for up to CallGuards::upload_wait: RESOURCE_EXHAUSTED when none came free. The place
+//    is held until the implementation returns.
 //
 // The health and reflection services are not wrapped and stay open.
 //
@@ -16,6 +17,8 @@
 #define MOTIONQ_SERVER_GUARDED_SERVICES_H_
 
 #include <grpcpp/server_builder.h>
+
+#include <chrono>
 
 #include "motionq/v1/admin.grpc.pb.h"
 #include "motionq/v1/ingest.grpc.pb.h"
@@ -28,6 +31,8 @@ namespace motionq::server {
 struct CallGuards {
   const TokenTable* tokens = nullptr;  // null: no authentication
   UploadAdmission* uploads = nullptr;  // null: no bound on concurrent clip streams
+  // How long a clip stream may wait for a place (never past the call's deadline).
+  std::chrono::milliseconds upload_wait = kDefaultUploadAdmissionWait;
 };
 
 class GuardedIngestService final : public v1::IngestService::Service {

@@ -27,18 +27,26 @@ std::string HostOf(const std::string& listen) {
 
 absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const ServerOptions& options) {
   std::unique_ptr<MotionqServer> server(new MotionqServer());
+  MOTIONQ_ASSIGN_OR_RETURN(server->security_,
+                           ServerSecurity::Create(options.listen, options.security));
+  if (options.max_concurrent_uploads < 1) {
+    return absl::InvalidArgumentError("max_concurrent_uploads must be at least 1");
+  }
   MOTIONQ_ASSIGN_OR_RETURN(server->engine_, MotionEngine::Open(options.engine));
   server->ingest_ = std::make_unique<IngestServiceImpl>(server->engine_.get());
   server->query_ = std::make_unique<QueryServiceImpl>(server->engine_.get());
   server->admin_ = std::make_unique<AdminServiceImpl>(server->engine_.get());
+  server->uploads_ = std::make_unique<UploadAdmission>(options.max_concurrent_uploads);
+  server->services_ = std::make_unique<GuardedServices>(
+      server->ingest_.get(), server->query_.get(), server->admin_.get(),
+      CallGuards{server->security_->tokens(), server->uploads_.get(),
+                 options.upload_admission_wait});
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &server->port_);
-  builder.RegisterService(server->ingest_.get());
-  builder.RegisterService(server->query_.get());
-  builder.RegisterService(server->admin_.get());
+  builder.AddListeningPort(options.listen, server->security_->credentials(), &server->port_);
+  server->services_->RegisterWith(builder);
   builder.SetMaxReceiveMessageSize(kMaxMessageBytes);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
   interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
@@ -56,6 +64,9 @@ absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const Server
     }
   }
   spdlog::info("listening on {}", server->address());
+  spdlog::info("security: {}; at most {} uploads at once", server->security_->description(),
+               options.max_concurrent_uploads);
+  for (const std::string& warning : server->security_->warnings()) spdlog::warn("{}", warning);
   return server;
 }
 

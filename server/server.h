@@ -1,8 +1,10 @@
 // MotionqServer: the motionq gRPC server, with the ingest, query and admin services, standard
 // health checking (grpc.health.v1) and server reflection, and one log line per RPC.
 //
-// Start opens the database (installing the default codebook on an empty one) before it binds
-// the port, so a server that is listening is ready to answer. Shutdown stops accepting calls,
+// Start checks the security options (server/security.h: TLS files, tokens file, the rule that a
+// non-loopback address needs TLS and tokens or --insecure) and opens the database (installing
+// the default codebook on an empty one) before it binds the port, so a server that is listening
+// is ready to answer. Shutdown stops accepting calls,
 // lets in-flight ones finish until the grace period ends (then cancels them) and reports
 // NOT_SERVING on the health service; the database is closed when the server is destroyed.
 //
@@ -20,10 +22,13 @@
 
 #include "absl/status/statusor.h"
 #include "server/admin_service.h"
+#include "server/guarded_services.h"
 #include "server/ingest_service.h"
 #include "server/motion_engine.h"
 #include "server/query_service.h"
 #include "server/rpc_log.h"
+#include "server/security.h"
+#include "server/upload_admission.h"
 
 namespace motionq::server {
 
@@ -31,6 +36,12 @@ struct ServerOptions {
   // host:port; port 0 lets the OS choose (see MotionqServer::port).
   std::string listen = "127.0.0.1:50051";
   EngineOptions engine;
+  // TLS, tokens and --insecure (server/security.h).
+  SecurityOptions security;
+  // Clip streams (UploadClip, SearchByExample) handled at once; more get RESOURCE_EXHAUSTED.
+  int max_concurrent_uploads = kDefaultMaxConcurrentUploads;
+  // How long an excess clip stream waits for a place before RESOURCE_EXHAUSTED.
+  std::chrono::milliseconds upload_admission_wait = kDefaultUploadAdmissionWait;
 };
 
 class MotionqServer {
@@ -57,6 +68,9 @@ class MotionqServer {
   std::unique_ptr<IngestServiceImpl> ingest_;
   std::unique_ptr<QueryServiceImpl> query_;
   std::unique_ptr<AdminServiceImpl> admin_;
+  std::unique_ptr<ServerSecurity> security_;
+  std::unique_ptr<UploadAdmission> uploads_;
+  std::unique_ptr<GuardedServices> services_;  // token and admission checks before the services
   std::unique_ptr<grpc::Server> server_;
   std::once_flag shutdown_once_;
 };

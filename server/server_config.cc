@@ -26,7 +26,16 @@ constexpr Setting kSettings[] = {
     {"codebook", "MOTIONQ_CODEBOOK"},
     {"retain-raw", "MOTIONQ_RETAIN_RAW"},
     {"shutdown-grace-seconds", "MOTIONQ_SHUTDOWN_GRACE_SECONDS"},
+    {"max-concurrent-uploads", "MOTIONQ_MAX_CONCURRENT_UPLOADS"},
+    {"tls-cert", "MOTIONQ_TLS_CERT"},
+    {"tls-key", "MOTIONQ_TLS_KEY"},
+    {"tls-client-ca", "MOTIONQ_TLS_CLIENT_CA"},
+    {"tokens-file", "MOTIONQ_TOKENS_FILE"},
+    {"insecure", "MOTIONQ_INSECURE"},
 };
+
+// Flags that may stand alone ("--insecure" means "--insecure=on").
+bool IsSwitch(const std::string& flag) { return flag == "insecure"; }
 
 absl::StatusOr<std::uint64_t> ParsePositive(const std::string& what, const std::string& text) {
   std::uint64_t value = 0;
@@ -62,6 +71,15 @@ std::string ServerUsage() {
       "  --retain-raw on|off         keep uploaded AMC bytes (MOTIONQ_RETAIN_RAW; on)\n"
       "  --shutdown-grace-seconds N  time in-flight calls get on SIGTERM/SIGINT\n"
       "                              (MOTIONQ_SHUTDOWN_GRACE_SECONDS; 10)\n"
+      "  --max-concurrent-uploads N  clip streams served at once, more get RESOURCE_EXHAUSTED\n"
+      "                              (MOTIONQ_MAX_CONCURRENT_UPLOADS; 4)\n"
+      "  --tls-cert PEM --tls-key PEM  serve TLS (MOTIONQ_TLS_CERT, MOTIONQ_TLS_KEY)\n"
+      "  --tls-client-ca PEM         require client certificates signed by this CA\n"
+      "                              (MOTIONQ_TLS_CLIENT_CA)\n"
+      "  --tokens-file PATH          require bearer tokens: lines \"TOKEN read|write\"\n"
+      "                              (MOTIONQ_TOKENS_FILE)\n"
+      "  --insecure                  allow a non-loopback address without TLS and tokens\n"
+      "                              (MOTIONQ_INSECURE=on)\n"
       "  --help                      this text\n");
 }
 
@@ -88,6 +106,8 @@ absl::StatusOr<ServerConfig> ParseServerConfig(
     if (const auto equals = name.find('='); equals != std::string::npos) {
       value = name.substr(equals + 1);
       name.resize(equals);
+    } else if (IsSwitch(name)) {
+      value = "on";
     } else if (i + 1 < args.size()) {
       value = args[++i];
     } else {
@@ -130,6 +150,22 @@ absl::StatusOr<ServerConfig> ParseServerConfig(
     } else if (name == "shutdown-grace-seconds") {
       MOTIONQ_ASSIGN_OR_RETURN(const std::uint64_t seconds, ParsePositive(where, value));
       config.shutdown_grace = std::chrono::seconds(seconds);
+    } else if (name == "max-concurrent-uploads") {
+      MOTIONQ_ASSIGN_OR_RETURN(const std::uint64_t uploads, ParsePositive(where, value));
+      if (uploads > 10000) {
+        return absl::InvalidArgumentError(absl::StrCat(where, ": at most 10000, got ", value));
+      }
+      config.server.max_concurrent_uploads = static_cast<int>(uploads);
+    } else if (name == "tls-cert") {
+      config.server.security.tls.cert_path = value;
+    } else if (name == "tls-key") {
+      config.server.security.tls.key_path = value;
+    } else if (name == "tls-client-ca") {
+      config.server.security.tls.client_ca_path = value;
+    } else if (name == "tokens-file") {
+      config.server.security.tokens_file = value;
+    } else if (name == "insecure") {
+      MOTIONQ_ASSIGN_OR_RETURN(config.server.security.insecure, ParseOnOff(where, value));
     }
   }
   return config;

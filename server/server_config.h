@@ -8,8 +8,15 @@
 //   --codebook PATH           MOTIONQ_CODEBOOK             the shipped data/default_codebook.pb
 //   --retain-raw on|off       MOTIONQ_RETAIN_RAW           on
 //   --shutdown-grace-seconds  MOTIONQ_SHUTDOWN_GRACE_SECONDS  10
+//   --max-concurrent-uploads  MOTIONQ_MAX_CONCURRENT_UPLOADS  4
+//   --tls-cert PEM            MOTIONQ_TLS_CERT             none (plaintext)
+//   --tls-key PEM             MOTIONQ_TLS_KEY              none
+//   --tls-client-ca PEM       MOTIONQ_TLS_CLIENT_CA        none (no client certificates)
+//   --tokens-file PATH        MOTIONQ_TOKENS_FILE          none (no authentication)
+//   --insecure                MOTIONQ_INSECURE=on          off
 //
-// A flag overrides its environment variable. Flags take "--flag value" or "--flag=value".
+// A flag overrides its environment variable. Flags take "--flag value" or "--flag=value";
+// --insecure also stands alone.
 // Errors are INVALID_ARGUMENT naming the flag or variable. Pure function of its inputs.
 #ifndef MOTIONQ_SERVER_SERVER_CONFIG_H_
 #define MOTIONQ_SERVER_SERVER_CONFIG_H_

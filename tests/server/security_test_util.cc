@@ -1,0 +1,131 @@
+#include "tests/server/security_test_util.h"
+
+#include <grpcpp/client_context.h>
+#include <grpcpp/completion_queue.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/server_builder.h>
+#include <grpcpp/support/byte_buffer.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "server/rpc_log.h"
+#include "server/server_config.h"
+
+namespace motionq::server::testing {
+namespace {
+
+grpc::ByteBuffer ToBuffer(const std::string& bytes) {
+  grpc::Slice slice(bytes);
+  return grpc::ByteBuffer(&slice, 1);
+}
+
+std::string ToString(const grpc::ByteBuffer& buffer) {
+  std::vector<grpc::Slice> slices;
+  if (!buffer.Dump(&slices).ok()) return "";
+  std::string bytes;
+  for (const grpc::Slice& slice : slices) {
+    bytes.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
+  }
+  return bytes;
+}
+
+}  // namespace
+
+std::string ReadFileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot open " << path;
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+void WriteFileBytes(const std::filesystem::path& path, const std::string& bytes, int mode) {
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+    ASSERT_TRUE(out.good()) << "cannot write " << path;
+  }
+  ASSERT_EQ(::chmod(path.c_str(), static_cast<mode_t>(mode)), 0) << path;
+}
+
+void MakeTestCerts(const std::filesystem::path& dir) {
+  const std::string command = std::string("bash ") + MOTIONQ_SOURCE_DIR +
+                              "/scripts/make-test-certs.sh '" + dir.string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+SecuredServer::SecuredServer(const std::string& db_path, const SecurityOptions& security) {
+  EngineOptions engine_options;
+  engine_options.db_path = db_path;
+  engine_options.default_codebook_path = DefaultCodebookPath();
+  auto engine = MotionEngine::Open(engine_options);
+  EXPECT_TRUE(engine.ok()) << engine.status();
+  if (!engine.ok()) return;
+  engine_ = *std::move(engine);
+  ingest_ = std::make_unique<IngestServiceImpl>(engine_.get());
+  query_ = std::make_unique<QueryServiceImpl>(engine_.get());
+  admin_ = std::make_unique<AdminServiceImpl>(engine_.get());
+
+  auto prepared = ServerSecurity::Create("127.0.0.1:0", security);
+  EXPECT_TRUE(prepared.ok()) << prepared.status();
+  if (!prepared.ok()) return;
+  security_ = *std::move(prepared);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort("127.0.0.1:0", security_->credentials(), &port_);
+  services_ = std::make_unique<GuardedServices>(ingest_.get(), query_.get(), admin_.get(),
+                                                CallGuards{security_->tokens(), nullptr});
+  services_->RegisterWith(builder);
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
+  server_ = builder.BuildAndStart();
+  EXPECT_NE(server_, nullptr);
+  EXPECT_NE(port_, 0);
+}
+
+SecuredServer::~SecuredServer() {
+  if (server_) {
+    server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+    server_->Wait();
+  }
+}
+
+grpc::Status RawCall(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
+                     const std::string& request, const std::string& token, std::string* response) {
+  grpc::GenericStub stub(channel);
+  grpc::CompletionQueue queue;
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
+  auto call = stub.PrepareUnaryCall(&context, method, ToBuffer(request), &queue);
+  call->StartCall();
+  grpc::ByteBuffer reply;
+  grpc::Status status;
+  int tag = 1;
+  call->Finish(&reply, &status, &tag);
+  void* got = nullptr;
+  bool ok = false;
+  EXPECT_TRUE(queue.Next(&got, &ok));
+  EXPECT_EQ(got, &tag);
+  if (response != nullptr) *response = status.ok() ? ToString(reply) : "";
+  return status;
+}
+
+grpc::Status HealthCheck(const std::shared_ptr<grpc::Channel>& channel, bool* serving) {
+  std::string response;
+  const grpc::Status status = RawCall(channel, "/grpc.health.v1.Health/Check", "", "", &response);
+  // HealthCheckResponse { ServingStatus status = 1; }: SERVING is 1, encoded 08 01.
+  *serving = status.ok() && response == std::string("\x08\x01", 2);
+  return status;
+}
+
+}  // namespace motionq::server::testing

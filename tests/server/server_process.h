@@ -1,0 +1,49 @@
+// A motionq-server child process for tests that need the real binary: started with the given
+// flags on 127.0.0.1:0, its stderr collected until it reports "listening on HOST:PORT".
+// Destruction kills it (SIGKILL) if it is still running. Not thread-safe.
+#ifndef MOTIONQ_TESTS_SERVER_SERVER_PROCESS_H_
+#define MOTIONQ_TESTS_SERVER_SERVER_PROCESS_H_
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace motionq::server::testing {
+
+class ServerProcess {
+ public:
+  // `flags` come after "--listen 127.0.0.1:0 --db DB_PATH --codebook <the default codebook>"
+  // (a later flag wins). With `expect_listening` false the constructor does not wait for the
+  // server to listen (for servers expected to refuse to start).
+  ServerProcess(const std::string& db_path, const std::vector<std::string>& flags = {},
+                bool expect_listening = true);
+  ~ServerProcess();
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  // Empty when the server did not come up (the test has failed then).
+  const std::string& address() const { return address_; }
+  pid_t pid() const { return pid_; }
+  // Everything the server wrote to stderr so far.
+  const std::string& log();
+
+  void Signal(int signal_number);
+  // The exit status (128 + signal for a signal), or -1 if it has not exited within `timeout`.
+  int WaitForExit(std::chrono::milliseconds timeout);
+  // VmRSS of the running server in KiB, from /proc; -1 if unknown.
+  long ResidentKib() const;
+
+ private:
+  bool ReadSome(int timeout_ms);
+
+  pid_t pid_ = -1;
+  int stderr_fd_ = -1;
+  std::string address_;
+  std::string log_;
+};
+
+}  // namespace motionq::server::testing
+
+#endif  // MOTIONQ_TESTS_SERVER_SERVER_PROCESS_H_
