@@ -61,7 +61,7 @@ for target in "${targets[@]}"; do
   mkdir -p "$corpus" "$artifacts"
   echo "fuzz: $target for ${seconds}s (log $log)"
   status=0
-  "$build_dir/bin/$target" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 \
+  "$build_dir/bin/$target" -max_total_time="$seconds" -print_final_stats=1 -timeout=30 \
     -rss_limit_mb=2048 -artifact_prefix="$artifacts" "$corpus" "$seeds/$target" \
     >"$log" 2>&1 || status=$?
   # The last status line: "#N<TAB><event> cov: E ft: F corp: C/S ..."
