@@ -95,7 +95,7 @@ int RunSearch(CommandContext& context, const ParsedArgs& args) {
   const absl::StatusOr<int64_t> candidates = args.GetInt("candidates", 0, 0, 100000);
   const absl::StatusOr<double> fps = args.GetDouble("fps", 120, 1, 10000);
   absl::StatusOr<v1::Metric> metric = ParseMetric(args.Get("metric", "chi2"));
-  absl::StatusOr<v1::Rerank> rerank = ParseRerank(args.Get("rerank", "none"));
+  absl::StatusOr<v1::Rerank> rerank = ParseRerank(args.Get("rerank", "dtw-features"));
   absl::StatusOr<v1::ClipFilter> filter = ParseFilter(args);
   for (const absl::Status& status : {id.status(), top_k.status(), candidates.status(), fps.status(),
                                      metric.status(), rerank.status(), filter.status()}) {
@@ -179,7 +179,7 @@ Command SearchCommand() {
                 {"fps", '\0', "FPS", "frame rate of the example clip (default 120)"},
                 {"top-k", 'k', "N", "number of hits, 1 to 1000 (default 5)"},
                 {"metric", '\0', "NAME", "chi2 (default), l1, l2 or intersection"},
-                {"rerank", '\0', "NAME", "none (default), dtw-features or dtw-symbols"},
+                {"rerank", '\0', "NAME", "none, dtw-features (default) or dtw-symbols"},
                 {"candidates", '\0', "N", "histogram candidates to re-rank (default: server's)"},
                 {"label", '\0', "LABEL", "only hits with this label"},
                 {"subject", '\0', "SUBJECT", "only hits of this subject"},

@@ -180,7 +180,7 @@ TEST_F(CliTest, SearchReRanksWhenAsked) {
   EXPECT_EQ(Member(json, "rerank").string_value(), "dtw-symbols");
   EXPECT_EQ(Member(json, "hits").list_value().values_size(), 3);
   const Value plain = RunJson({"search", "--id", "3", "-k", "3"});
-  EXPECT_EQ(Member(plain, "rerank").string_value(), "none");
+  EXPECT_EQ(Member(plain, "rerank").string_value(), "dtw-features");
   EXPECT_EQ(Member(plain, "metric").string_value(), "chi2");
 }
 
