@@ -6,7 +6,7 @@
 #   scripts/demo.sh                 # as above; the database stays in ./motionq.db
 #   scripts/demo.sh --keep-running  # leave the server running in the foreground (Ctrl-C stops it)
 #
-# Assumes the dependencies are installed (scripts/install-deps.sh). Environment:
+# Installs what is missing first (scripts/install-deps.sh), so it runs on a fresh Debian 12. Environment:
 #   MOTIONQ_BUILD_DIR (default build), MOTIONQ_DB (default ./motionq.db),
 #   MOTIONQ_LISTEN (default 127.0.0.1:50051).
 # Uploading is idempotent, so running the demo twice on the same database stores nothing twice.
@@ -18,6 +18,9 @@ db="${MOTIONQ_DB:-./motionq.db}"
 listen="${MOTIONQ_LISTEN:-127.0.0.1:50051}"
 keep_running=0
 [ "${1:-}" = "--keep-running" ] && keep_running=1
+
+echo "== dependencies"
+"$root/scripts/install-deps.sh"
 
 echo "== build ($build)"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
