@@ -12,6 +12,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "server/server_config.h"
 #include "tests/server/security_test_util.h"
@@ -157,6 +158,12 @@ TEST(HardenedServerTest, BinaryRefusesAPublicPlaintextAddressWithoutInsecure) {
   }
   ServerProcess loopback(db);
   ASSERT_FALSE(loopback.address().empty());
+  // The security line follows the "listening on" line the constructor waited for.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (loopback.log().find("security:") == std::string::npos &&
+         std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   EXPECT_THAT(loopback.log(), HasSubstr("security: plaintext (no TLS), loopback only"));
 }
 
