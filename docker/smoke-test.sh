@@ -4,7 +4,8 @@
 #
 # 1. installs podman, buildah, runc and debootstrap if missing and sets up containers.conf;
 # 2. makes the local Debian 12 base image with debootstrap if it is missing;
-# 3. builds docker/Dockerfile with buildah, starts the image with podman on a fresh named volume;
+# 3. builds docker/Dockerfile with buildah; checks that the server refuses plain text on 0.0.0.0
+#    unless MOTIONQ_INSECURE=on; starts the image with podman on a fresh named volume;
 # 4. waits for grpc.health.v1 SERVING (host client and the image's own HEALTHCHECK), uploads
 #    sample clips from tests/data with the host's client, searches;
 # 5. stops the container (SIGTERM: must exit 0), starts a new one on the same volume, checks that
@@ -52,7 +53,7 @@ cleanup() {
     pm logs --tail 40 "$container" >&2
   fi
   step "cleanup: container, volume and image"
-  pm rm -f -t 5 "$container" >/dev/null 2>&1
+  pm rm -f -t 5 "$container" "$container-open" >/dev/null 2>&1
   pm volume rm -f "$volume" >/dev/null 2>&1
   pm rmi -f "$image" >/dev/null 2>&1
   if [ "${MOTIONQ_SMOKE_REMOVE_BASE:-0}" = 1 ]; then
@@ -155,6 +156,13 @@ wait_serving() {
   done
   echo "health from the host: $out"
 }
+
+step "without MOTIONQ_INSECURE the server refuses plain text on 0.0.0.0"
+if out=$(timeout 60 podman --runtime runc run --rm --name "$container-open" "$image" 2>&1); then
+  fail "the server started on 0.0.0.0 without TLS, tokens or MOTIONQ_INSECURE: $out"
+fi
+grep -q -- "--insecure" <<<"$out" || fail "refused without naming --insecure: $out"
+echo "refused: $(grep -- "--insecure" <<<"$out" | head -1)"
 
 step "start on the new volume $volume"
 pm volume create "$volume" >/dev/null
