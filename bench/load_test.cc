@@ -12,6 +12,7 @@
 // Exit status: 0 when the run completed (errors are reported, not fatal: an overloaded server
 // is expected to answer RESOURCE_EXHAUSTED), 2 for bad flags, 1 when setup (registering the
 // skeleton) fails.
+#include <absl/status/status.h>
 #include <grpcpp/client_context.h>
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
@@ -196,46 +197,16 @@ double Percentile(std::vector<double> values, double fraction) {
   return values[std::min(index, values.size() - 1)];
 }
 
-const char* CodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::UNKNOWN:
-      return "UNKNOWN";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return "ALREADY_EXISTS";
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return "PERMISSION_DENIED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED:
-      return "ABORTED";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::DATA_LOSS:
-      return "DATA_LOSS";
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return "UNAUTHENTICATED";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    default:
-      return "OTHER";
-  }
+std::string CodeName(grpc::StatusCode code) {
+  return absl::StatusCodeToString(static_cast<absl::StatusCode>(code));
 }
 
 void PrintStats(const char* kind, const CallStats& stats) {
   std::printf("%-16s calls %6d  ok %6zu  p50 %8.2f ms  p99 %8.2f ms  max %8.2f ms", kind,
               stats.calls(), stats.latency_ms.size(), Percentile(stats.latency_ms, 0.50),
               Percentile(stats.latency_ms, 0.99), Percentile(stats.latency_ms, 1.0));
-  for (const auto& [code, count] : stats.errors) std::printf("  %s %d", CodeName(code), count);
+  for (const auto& [code, count] : stats.errors)
+    std::printf("  %s %d", CodeName(code).c_str(), count);
   std::printf("\n");
 }
 

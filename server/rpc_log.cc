@@ -1,54 +1,20 @@
 #include "server/rpc_log.h"
 
+#include <absl/status/status.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <string>
+#include <string_view>
 
 namespace motionq::server {
 namespace {
 
 using grpc::experimental::InterceptionHookPoints;
 
-const char* StatusCodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::UNKNOWN:
-      return "UNKNOWN";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return "ALREADY_EXISTS";
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return "PERMISSION_DENIED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED:
-      return "ABORTED";
-    case grpc::StatusCode::OUT_OF_RANGE:
-      return "OUT_OF_RANGE";
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::DATA_LOSS:
-      return "DATA_LOSS";
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return "UNAUTHENTICATED";
-    default:
-      return "UNRECOGNIZED";
-  }
+// gRPC's codes are abseil's, number for number.
+std::string StatusCodeName(grpc::StatusCode code) {
+  return absl::StatusCodeToString(static_cast<absl::StatusCode>(code));
 }
 
 class RpcLogInterceptor : public grpc::experimental::Interceptor {
@@ -85,7 +51,7 @@ class RpcLogInterceptor : public grpc::experimental::Interceptor {
     }
   }
 
-  void Log(const char* code, spdlog::level::level_enum level) {
+  void Log(std::string_view code, spdlog::level::level_enum level) {
     logged_ = true;
     if (!spdlog::should_log(level)) return;
     const auto micros = std::chrono::duration_cast<std::chrono::microseconds>(
