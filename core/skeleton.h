@@ -34,9 +34,9 @@ struct Segment {
   int id = 0;        // the ASF bone id; 0 for the root
   std::array<double, 3> direction{};
   double length = 0.0;
-  std::array<double, 3> axis{};  // degrees or radians per Units::angle
-  std::string axis_order;        // e.g. "XYZ"
-  std::vector<Dof> dofs;         // in the order AMC values appear
+  std::array<double, 3> axis{};                   // degrees or radians per Units::angle
+  std::string axis_order;                         // e.g. "XYZ"
+  std::vector<Dof> dofs;                          // in the order AMC values appear
   std::vector<std::pair<double, double>> limits;  // one (min, max) per dof, or empty
   int parent = -1;                                // segment index; -1 for the root
   std::vector<int> children;                      // segment indices

@@ -9,11 +9,11 @@
 #include "absl/status/statusor.h"
 
 // Evaluates `expr` (an absl::Status) and returns it from the enclosing function if not OK.
-#define MOTIONQ_RETURN_IF_ERROR(expr)                    \
-  do {                                                   \
+#define MOTIONQ_RETURN_IF_ERROR(expr)                                     \
+  do {                                                                    \
     if (::absl::Status motionq_status_ = (expr); !motionq_status_.ok()) { \
-      return motionq_status_;                            \
-    }                                                    \
+      return motionq_status_;                                             \
+    }                                                                     \
   } while (false)
 
 #define MOTIONQ_STATUS_CONCAT_INNER_(a, b) a##b
