@@ -11,8 +11,8 @@
 
 namespace motionq {
 
-// Bit 0 = torso, bit 1 = arms, bit 2 = legs is NOT the numbering: the numbering follows the
-// paper's listing order null, T, A, L, TA, TL, AL, TAL, which is also the proto enum order.
+// Numbered in the paper's listing order (null, T, A, L, TA, TL, AL, TAL), which is also the
+// order of motionq.v1.Symbol; it is not a bit mask of body parts.
 enum class Symbol : std::uint8_t { kNull = 0, kT, kA, kL, kTA, kTL, kAL, kTAL };
 inline constexpr int kSymbolCount = 8;
 
