@@ -9,6 +9,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/internal/double4.h"
 #include "core/internal/largest_eigenvalue.h"
 #include "core/status.h"
 
@@ -23,7 +24,9 @@ bool UsesVelocity(FeatureVariant variant) {
          variant == FeatureVariant::kCenteredVelocityUnwrapped;
 }
 
-// The columns of one body part, transformed per the variant, as a frames x d matrix.
+// The columns of one body part, transformed per the variant, as a frames x d matrix; zero
+// columns pad d to a multiple of 4 so that the kernels below run whole Double4s. A zero column
+// adds a zero row and column to every Gram matrix, which leaves its largest eigenvalue alone.
 struct PartData {
   RowMatrixXd values;
 };
@@ -54,6 +57,19 @@ absl::Status NonFiniteError(const double* row, int frame, std::span<const int> c
   return absl::InternalError("non-finite value not found again");
 }
 
+// Whether all `n` values are finite, in one branch-free pass: 0 * v is NaN exactly for a
+// non-finite v, and the NaN survives the sums.
+__attribute__((target_clones("avx2", "default"))) bool AllFinite(const double* values, size_t n) {
+  internal::Double4 probe{};
+  size_t i = 0;
+  for (; i + internal::kDouble4Lanes <= n; i += internal::kDouble4Lanes) {
+    probe += *internal::AsDouble4(values + i) * 0.0;
+  }
+  double tail = 0;
+  for (; i < n; ++i) tail += 0.0 * values[i];
+  return (probe[0] + probe[1]) + (probe[2] + probe[3]) + tail == 0;
+}
+
 // One pass over the frames in storage order (the motion is row-major), writing every part.
 // Columns are grouped by transform (plain, unwrapped angle, velocity), and their state starts
 // at frame 0, so that the per-value loops carry no per-column or first-frame branches: this
@@ -72,7 +88,9 @@ absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
   std::vector<int> used;
   std::vector<Column> plain, unwrapped, velocity;
   for (int p = 0; p < kBodyPartCount; ++p) {
-    out[p].values.resize(frames, static_cast<Eigen::Index>(parts.columns[p].size()));
+    const int width = static_cast<int>(parts.columns[p].size());
+    out[p].values.resize(frames, internal::PadToDouble4(width));
+    out[p].values.rightCols(out[p].values.cols() - width).setZero();
     for (size_t j = 0; j < parts.columns[p].size(); ++j) {
       const int c = parts.columns[p][j];
       Column column{.channel = c,
@@ -91,16 +109,16 @@ absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
       }
     }
   }
-  for (int f = 0; f < frames; ++f) {
-    const double* row = motion.values.data() + static_cast<size_t>(f) * channels;
-    // 0 * v is NaN exactly for a non-finite v: a branch-free scan of the whole row, with the
-    // exact check (which skips channels no part uses) only when it fires.
-    double probe = 0;
-    for (int c = 0; c < channels; ++c) probe += 0.0 * row[c];
-    if (probe != 0) {
+  // The exact check, which skips channels no part uses, only when the quick one fires.
+  if (!AllFinite(motion.values.data(), motion.values.size())) {
+    for (int f = 0; f < frames; ++f) {
+      const double* row = motion.values.data() + static_cast<size_t>(f) * channels;
       const auto bad = [row](int c) { return !std::isfinite(row[c]); };
       if (std::any_of(used.begin(), used.end(), bad)) return NonFiniteError(row, f, used);
     }
+  }
+  for (int f = 0; f < frames; ++f) {
+    const double* row = motion.values.data() + static_cast<size_t>(f) * channels;
     for (Column& column : plain) {
       *column.out = row[column.channel] - column.reference;
       column.out += column.stride;
@@ -133,8 +151,8 @@ struct RunningSums {
 };
 
 // Adds the outer products and the sum of `rows` consecutive rows of the row-major frames x d
-// matrix `x` to `sums`. Both triangles: full columns vectorise without remainder loops, which
-// beats halving the work (and Eigen's blocked rank update, packing included, at d <= 24).
+// matrix `x` (d a multiple of 4) to `sums`. Both triangles: full columns are whole Double4s,
+// which beats halving the work (and Eigen's blocked rank update, packing included, at d <= 24).
 // Four frames per pass over the Gram matrix quarter its loads and stores; `zero_row` (d zeros)
 // pads the last pass, which is cheaper than single-frame passes for the 1 to 3 left over.
 __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* __restrict x,
@@ -142,6 +160,9 @@ __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* _
                                                                  const double* __restrict zero_row,
                                                                  double* __restrict gram,
                                                                  double* __restrict sum) {
+  using internal::AsDouble4;
+  using internal::Double4;
+  const int vectors = d / internal::kDouble4Lanes;
   for (int f = 0; f < rows; f += 4) {
     const auto row = [&](int k) {
       return f + k < rows ? x + static_cast<std::ptrdiff_t>(f + k) * d : zero_row;
@@ -150,27 +171,39 @@ __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* _
     const double* r1 = row(1);
     const double* r2 = row(2);
     const double* r3 = row(3);
+    const Double4* v0 = AsDouble4(r0);
+    const Double4* v1 = AsDouble4(r1);
+    const Double4* v2 = AsDouble4(r2);
+    const Double4* v3 = AsDouble4(r3);
     for (int j = 0; j < d; ++j) {
-      double* column = gram + static_cast<std::ptrdiff_t>(j) * d;
+      Double4* column = AsDouble4(gram + static_cast<std::ptrdiff_t>(j) * d);
       const double a0 = r0[j], a1 = r1[j], a2 = r2[j], a3 = r3[j];
-      for (int i = 0; i < d; ++i) {
-        column[i] += (r0[i] * a0 + r1[i] * a1) + (r2[i] * a2 + r3[i] * a3);
+      for (int v = 0; v < vectors; ++v) {
+        column[v] += (v0[v] * a0 + v1[v] * a1) + (v2[v] * a2 + v3[v] * a3);
       }
     }
-    for (int i = 0; i < d; ++i) sum[i] += (r0[i] + r1[i]) + (r2[i] + r3[i]);
+    Double4* sums = AsDouble4(sum);
+    for (int v = 0; v < vectors; ++v) sums[v] += (v0[v] + v1[v]) + (v2[v] + v3[v]);
   }
 }
 
-// window = (end_gram - start_gram) / n - mean mean^T, both d x d column-major; `mean` is zero
-// for uncentred features. Formed once per window and part, so worth the AVX2 clone as well.
+// window = (end_gram - start_gram) / n - mean mean^T, all d x d column-major with d a multiple
+// of 4; `mean` is zero for uncentred features. Formed once per window and part, so worth the
+// AVX2 clone as well.
 __attribute__((target_clones("avx2", "default"))) void WindowMatrix(
     const double* __restrict end_gram, const double* __restrict start_gram,
     const double* __restrict mean, int d, double inverse_n, double* __restrict window) {
+  using internal::AsDouble4;
+  using internal::Double4;
+  const int vectors = d / internal::kDouble4Lanes;
+  const Double4* means = AsDouble4(mean);
   for (int j = 0; j < d; ++j) {
     const std::ptrdiff_t column = static_cast<std::ptrdiff_t>(j) * d;
-    for (int i = 0; i < d; ++i) {
-      window[column + i] =
-          (end_gram[column + i] - start_gram[column + i]) * inverse_n - mean[i] * mean[j];
+    const Double4* end = AsDouble4(end_gram + column);
+    const Double4* start = AsDouble4(start_gram + column);
+    Double4* out = AsDouble4(window + column);
+    for (int v = 0; v < vectors; ++v) {
+      out[v] = (end[v] - start[v]) * inverse_n - means[v] * mean[j];
     }
   }
 }

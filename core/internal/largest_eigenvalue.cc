@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "core/internal/double4.h"
+
 namespace motionq::internal {
 namespace {
 
@@ -16,29 +18,44 @@ constexpr double kResidualTolerance = 1e-5;  // relative to the Ritz value
 // solvers are several times faster than dynamic ones at this size.
 using Small = Eigen::Matrix<double, kSteps, kSteps>;
 
-// y = A x for the column-major d x d `a`: the products are most of the solver's work, and
-// Eigen's general kernel for baseline x86-64 takes about twice the instructions of this loop's
-// AVX2 clone at d <= 24.
+// y = A x for the column-major d x d `a`, d a multiple of 4: the products are most of the
+// solver's work, and Eigen's general kernel for baseline x86-64 takes several times the
+// instructions of this loop's AVX2 clone at d <= 24.
 __attribute__((target_clones("avx2", "default"))) void MatrixTimesVector(const double* __restrict a,
                                                                          int d,
                                                                          const double* __restrict x,
                                                                          double* __restrict y) {
-  for (int i = 0; i < d; ++i) y[i] = 0;
+  const int vectors = d / kDouble4Lanes;
+  Double4* out = AsDouble4(y);
+  for (int v = 0; v < vectors; ++v) out[v] = Double4{};
   // Four columns per pass over y quarter its loads and stores.
-  int j = 0;
-  for (; j + 4 <= d; j += 4) {
-    const double* c0 = a + static_cast<std::ptrdiff_t>(j) * d;
-    const double* c1 = c0 + d;
-    const double* c2 = c1 + d;
-    const double* c3 = c2 + d;
-    for (int i = 0; i < d; ++i) {
-      y[i] += (c0[i] * x[j] + c1[i] * x[j + 1]) + (c2[i] * x[j + 2] + c3[i] * x[j + 3]);
+  for (int j = 0; j < d; j += 4) {
+    const Double4* c0 = AsDouble4(a + static_cast<std::ptrdiff_t>(j) * d);
+    const Double4* c1 = c0 + vectors;
+    const Double4* c2 = c1 + vectors;
+    const Double4* c3 = c2 + vectors;
+    for (int v = 0; v < vectors; ++v) {
+      out[v] += (c0[v] * x[j] + c1[v] * x[j + 1]) + (c2[v] * x[j + 2] + c3[v] * x[j + 3]);
     }
   }
-  for (; j < d; ++j) {
-    const double* column = a + static_cast<std::ptrdiff_t>(j) * d;
-    for (int i = 0; i < d; ++i) y[i] += column[i] * x[j];
-  }
+}
+
+// Vector kernels on d doubles, d a multiple of 4: at d <= 24, Eigen's dynamic-size expressions
+// (a matrix-vector product per re-orthogonalisation) cost more in setup than in arithmetic.
+double Dot(const double* a, const double* b, int d) {
+  Double4 sum{};
+  for (int i = 0; i < d; i += kDouble4Lanes) sum += *AsDouble4(a + i) * *AsDouble4(b + i);
+  return (sum[0] + sum[1]) + (sum[2] + sum[3]);
+}
+
+// y += factor * x
+void AddScaled(double factor, const double* x, double* y, int d) {
+  for (int i = 0; i < d; i += kDouble4Lanes) *AsDouble4(y + i) += *AsDouble4(x + i) * factor;
+}
+
+// y = factor * x
+void Scale(double factor, const double* x, double* y, int d) {
+  for (int i = 0; i < d; i += kDouble4Lanes) *AsDouble4(y + i) = *AsDouble4(x + i) * factor;
 }
 
 }  // namespace
@@ -56,7 +73,9 @@ void LargestEigenvalueSolver::ResetStart() {
   start_.normalize();
 }
 
-double LargestEigenvalueSolver::Solve(const Eigen::MatrixXd& matrix) {
+// Cloned too, so that the vector kernels above inline as AVX2 code.
+__attribute__((target_clones("avx2", "default"))) double LargestEigenvalueSolver::Solve(
+    const Eigen::MatrixXd& matrix) {
   const int d = static_cast<int>(matrix.rows());
   const int steps = std::min(kSteps, d);
   Eigen::Matrix<double, kSteps, 1> alpha, beta;
@@ -68,23 +87,23 @@ double LargestEigenvalueSolver::Solve(const Eigen::MatrixXd& matrix) {
     int k = 0;  // Krylov dimension reached
     double residual_norm = 0;
     for (; k < steps; ++k) {
-      Eigen::VectorXd& w = product_;
-      MatrixTimesVector(matrix.data(), d, basis_.col(k).data(), w.data());
+      double* w = product_.data();
+      MatrixTimesVector(matrix.data(), d, basis_.col(k).data(), w);
       ++last_products_;
-      alpha[k] = basis_.col(k).dot(w);
-      // Full re-orthogonalisation: cheap at this size and keeps the small problem exact.
-      // Fixed capacity: a dynamic temporary here was a heap allocation per product.
-      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSteps, 1> overlaps =
-          basis_.leftCols(k + 1).transpose() * w;
-      w.noalias() -= basis_.leftCols(k + 1) * overlaps;
-      residual_norm = w.norm();
+      // Full (classical) re-orthogonalisation: cheap at this size and keeps the small problem
+      // exact. The overlap with the newest vector is the Rayleigh quotient alpha.
+      double overlaps[kSteps];
+      for (int i = 0; i <= k; ++i) overlaps[i] = Dot(basis_.col(i).data(), w, d);
+      for (int i = 0; i <= k; ++i) AddScaled(-overlaps[i], basis_.col(i).data(), w, d);
+      alpha[k] = overlaps[k];
+      residual_norm = std::sqrt(Dot(w, w, d));
       beta[k] = residual_norm;
       if (!(residual_norm > 1e-14 * std::max(1.0, std::abs(alpha[k])))) {
         ++k;
         residual_norm = 0;  // the Krylov space is invariant: its Ritz values are exact
         break;
       }
-      basis_.col(k + 1) = w / residual_norm;
+      Scale(1 / residual_norm, w, basis_.col(k + 1).data(), d);
     }
     // Padding eigenvalues sit below every Ritz value of a PSD matrix, so they are never the top.
     double pad = -1;
@@ -104,13 +123,14 @@ double LargestEigenvalueSolver::Solve(const Eigen::MatrixXd& matrix) {
     const int top = kSteps - 1;  // eigenvalues are sorted ascending
     ritz = small.eigenvalues()[top];
     const auto s = small.eigenvectors().col(top);
-    start_ = basis_.leftCols(k) * s.head(k);
-    const double norm = start_.norm();
+    start_.setZero();
+    for (int i = 0; i < k; ++i) AddScaled(s[i], basis_.col(i).data(), start_.data(), d);
+    const double norm = std::sqrt(Dot(start_.data(), start_.data(), d));
     if (!(norm > 0) || !std::isfinite(ritz)) {
       ResetStart();
       return 0;
     }
-    start_ /= norm;
+    Scale(1 / norm, start_.data(), start_.data(), d);
     const double residual = residual_norm * std::abs(s[k - 1]);
     if (residual <= kResidualTolerance * std::abs(ritz) || residual == 0) return ritz;
   }

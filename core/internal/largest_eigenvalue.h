@@ -13,13 +13,15 @@ namespace motionq::internal {
 
 class LargestEigenvalueSolver {
  public:
+  // `dimension` is a multiple of 4 (see Solve).
   explicit LargestEigenvalueSolver(int dimension);
 
   // `matrix` is d x d and symmetric (both triangles filled: a full product vectorises better
-  // than a self-adjoint one at this size). Returns lambda_max (>= 0 for PSD input) to about
-  // 1e-7 relative: the Ritz residual is below 1e-5 lambda and the eigenvalue error is of the
-  // order of the squared residual over the spectral gap. Features need no more, and every
-  // Krylov step costs a matrix-vector product.
+  // than a self-adjoint one at this size), with d a multiple of 4 (pad with zero rows and
+  // columns: they leave the largest eigenvalue of a PSD matrix unchanged). Returns lambda_max (>= 0
+  // for PSD input) to about 1e-7 relative: the Ritz residual is below 1e-5 lambda and the
+  // eigenvalue error is of the order of the squared residual over the spectral gap. Features need
+  // no more, and every Krylov step costs a matrix-vector product.
   double Solve(const Eigen::MatrixXd& matrix);
 
   // Matrix-vector products of the last Solve.
