@@ -144,17 +144,23 @@ absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
   return absl::OkStatus();
 }
 
-// Running sums of x x^T and x over the frames seen so far.
+// Running sums of x x^T and x over the frames seen so far; `gram` holds the upper triangle
+// only (see AddFrames).
 struct RunningSums {
   ColMatrix gram;
   Eigen::VectorXd sum;
 };
 
-// Adds the outer products and the sum of `rows` consecutive rows of the row-major frames x d
-// matrix `x` (d a multiple of 4) to `sums`. Both triangles: full columns are whole Double4s,
-// which beats halving the work (and Eigen's blocked rank update, packing included, at d <= 24).
-// Four frames per pass over the Gram matrix quarter its loads and stores; `zero_row` (d zeros)
-// pads the last pass, which is cheaper than single-frame passes for the 1 to 3 left over.
+// Rows 0 to j of column j, rounded up to whole Double4s: the upper triangle of a d x d matrix
+// (d a multiple of 4) plus a sliver below the diagonal, at about 60% of the full work for
+// d = 16 to 24. The lower triangle is mirrored once per window instead (WindowMatrix).
+int UpperVectors(int j) { return j / internal::kDouble4Lanes + 1; }
+
+// Adds the outer products (upper triangle, see UpperVectors) and the sum of `rows` consecutive
+// rows of the row-major frames x d matrix `x` (d a multiple of 4) to `gram` and `sum`; this
+// beats Eigen's blocked rank update (packing included) at d <= 24. Four frames per pass over
+// the Gram matrix quarter its loads and stores; `zero_row` (d zeros) pads the last pass, which
+// is cheaper than single-frame passes for the 1 to 3 left over.
 __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* __restrict x,
                                                                  int rows, int d,
                                                                  const double* __restrict zero_row,
@@ -178,7 +184,7 @@ __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* _
     for (int j = 0; j < d; ++j) {
       Double4* column = AsDouble4(gram + static_cast<std::ptrdiff_t>(j) * d);
       const double a0 = r0[j], a1 = r1[j], a2 = r2[j], a3 = r3[j];
-      for (int v = 0; v < vectors; ++v) {
+      for (int v = 0; v < UpperVectors(j); ++v) {
         column[v] += (v0[v] * a0 + v1[v] * a1) + (v2[v] * a2 + v3[v] * a3);
       }
     }
@@ -188,22 +194,28 @@ __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* _
 }
 
 // window = (end_gram - start_gram) / n - mean mean^T, all d x d column-major with d a multiple
-// of 4; `mean` is zero for uncentred features. Formed once per window and part, so worth the
-// AVX2 clone as well.
+// of 4; `mean` is zero for uncentred features. The grams hold the upper triangle (UpperVectors),
+// `window` gets both. Formed once per window and part, so worth the AVX2 clone as well.
 __attribute__((target_clones("avx2", "default"))) void WindowMatrix(
     const double* __restrict end_gram, const double* __restrict start_gram,
     const double* __restrict mean, int d, double inverse_n, double* __restrict window) {
   using internal::AsDouble4;
   using internal::Double4;
-  const int vectors = d / internal::kDouble4Lanes;
   const Double4* means = AsDouble4(mean);
   for (int j = 0; j < d; ++j) {
     const std::ptrdiff_t column = static_cast<std::ptrdiff_t>(j) * d;
     const Double4* end = AsDouble4(end_gram + column);
     const Double4* start = AsDouble4(start_gram + column);
     Double4* out = AsDouble4(window + column);
-    for (int v = 0; v < vectors; ++v) {
+    for (int v = 0; v < UpperVectors(j); ++v) {
       out[v] = (end[v] - start[v]) * inverse_n - means[v] * mean[j];
+    }
+  }
+  // x_i x_j = x_j x_i exactly, so the mirror equals what the lower triangle would have summed.
+  for (int j = 0; j < d; ++j) {
+    for (int i = UpperVectors(j) * internal::kDouble4Lanes; i < d; ++i) {
+      window[static_cast<std::ptrdiff_t>(j) * d + i] =
+          window[static_cast<std::ptrdiff_t>(i) * d + j];
     }
   }
 }
