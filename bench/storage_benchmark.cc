@@ -1,7 +1,7 @@
 // MotionStore throughput on a real file in the system temp folder:
 //   BM_IngestClip       PutClip of synthetic 2,000-frame clips (130 windows of features, a
 //                       quantization, two tags, ~1.5 MB of AMC text), one transaction and
-//                       fsync (synchronous=FULL) each; args: retain raw AMC, zlib level.
+//                       fsync (synchronous=FULL) each; args: retain raw AMC, zstd level.
 //   BM_LoadActiveIndex  MotionStore::Open + LoadActiveIndex over 100,000 clips. The file is
 //                       populated once with plain SQL in one transaction (setup, untimed).
 //
@@ -89,7 +89,7 @@ void RemoveDatabase(const std::string& path) {
 void BM_IngestClip(benchmark::State& state) {
   StoreOptions options;
   options.retain_raw_amc = state.range(0) != 0;
-  options.zlib_level = static_cast<int>(state.range(1));
+  options.zstd_level = static_cast<int>(state.range(1));
   const std::string path = TempPath("motionq-bench-ingest.db");
   RemoveDatabase(path);
   auto store = MotionStore::Open(path, options);
@@ -134,7 +134,7 @@ void BM_IngestClip(benchmark::State& state) {
   RemoveDatabase(path);
 }
 BENCHMARK(BM_IngestClip)
-    ->ArgNames({"retain", "zlib"})
+    ->ArgNames({"retain", "zstd"})
     ->Args({0, 1})  // the level is unused without retention
     ->Args({1, 1})
     ->Args({1, 6})

@@ -126,8 +126,6 @@ MotionEngine::~MotionEngine() = default;
 absl::StatusOr<std::unique_ptr<MotionEngine>> MotionEngine::Open(const EngineOptions& options) {
   storage::StoreOptions store_options;
   store_options.retain_raw_amc = options.retain_raw_amc;
-  // Uploads wait on this compression: the fastest level keeps that wait shortest.
-  store_options.zlib_level = 1;
   auto store = storage::MotionStore::Open(options.db_path, store_options);
   if (!store.ok()) return Annotate(store.status(), options.db_path);
   std::unique_ptr<MotionEngine> engine(new MotionEngine(options, *std::move(store)));

@@ -245,9 +245,11 @@ int MotionStore::LatestSchemaVersion() { return internal::LatestSchemaVersion();
 
 absl::StatusOr<std::unique_ptr<MotionStore>> MotionStore::Open(const std::string& path,
                                                                const StoreOptions& options) {
-  if (options.zlib_level < 1 || options.zlib_level > 9) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("StoreOptions.zlib_level ", options.zlib_level, " is not in 1..9"));
+  if (options.zstd_level < internal::kMinZstdLevel ||
+      options.zstd_level > internal::kMaxZstdLevel) {
+    return absl::InvalidArgumentError(absl::StrCat("StoreOptions.zstd_level ", options.zstd_level,
+                                                   " is not in ", internal::kMinZstdLevel, "..",
+                                                   internal::kMaxZstdLevel));
   }
   if (options.busy_timeout_ms < 0) {
     return absl::InvalidArgumentError("StoreOptions.busy_timeout_ms is negative");
@@ -345,7 +347,7 @@ absl::StatusOr<MotionStore::PutResult> MotionStore::PutClip(const NewClip& clip)
   std::string compressed;
   if (impl_->options().retain_raw_amc) {
     MOTIONQ_ASSIGN_OR_RETURN(compressed,
-                             internal::ZlibCompress(clip.amc_bytes, impl_->options().zlib_level));
+                             internal::ZstdCompress(clip.amc_bytes, impl_->options().zstd_level));
   }
   std::string features = internal::EncodeFeatures(clip.features);
 
@@ -413,10 +415,12 @@ absl::StatusOr<MotionStore::PutResult> MotionStore::PutClip(const NewClip& clip)
     if (impl_->options().retain_raw_amc) {
       MOTIONQ_ASSIGN_OR_RETURN(
           ScopedStatement raw,
-          db.Prepare("INSERT INTO clip_raw_amc (clip_id, size, zlib) VALUES (?, ?, ?)"));
+          db.Prepare("INSERT INTO clip_raw_amc (clip_id, size, compressed, codec) "
+                     "VALUES (?, ?, ?, ?)"));
       MOTIONQ_RETURN_IF_ERROR(raw->BindInt64(1, id)
                                   .BindInt64(2, static_cast<std::int64_t>(clip.amc_bytes.size()))
                                   .BindBlob(3, compressed)
+                                  .BindText(4, internal::RawCodecName(internal::RawCodec::kZstd))
                                   .Run());
     }
     MOTIONQ_ASSIGN_OR_RETURN(
@@ -495,16 +499,18 @@ absl::StatusOr<std::string> MotionStore::GetRawAmc(std::int64_t clip_id) {
   return impl_->Read([&](Connection& db) -> absl::StatusOr<std::string> {
     MOTIONQ_ASSIGN_OR_RETURN(
         ScopedStatement select,
-        db.Prepare("SELECT clips.has_raw_amc, raw.size, raw.zlib FROM clips LEFT JOIN "
-                   "clip_raw_amc AS raw ON raw.clip_id = clips.id WHERE clips.id = ?"));
+        db.Prepare("SELECT clips.has_raw_amc, raw.size, raw.compressed, raw.codec FROM clips "
+                   "LEFT JOIN clip_raw_amc AS raw ON raw.clip_id = clips.id WHERE clips.id = ?"));
     MOTIONQ_ASSIGN_OR_RETURN(bool found, select->BindInt64(1, clip_id).Step());
     if (!found) return ClipNotFound(clip_id);
     if (select->ColumnIsNull(1)) {
       return absl::NotFoundError(absl::StrCat(
           "clip ", clip_id, " was stored without its raw AMC (raw retention was off)"));
     }
-    return internal::ZlibDecompress(select->ColumnBlob(2),
-                                    static_cast<std::size_t>(select->ColumnInt64(1)));
+    MOTIONQ_ASSIGN_OR_RETURN(internal::RawCodec codec,
+                             internal::ParseRawCodec(select->ColumnText(3)));
+    return internal::Decompress(codec, select->ColumnBlob(2),
+                                static_cast<std::size_t>(select->ColumnInt64(1)));
   });
 }
 

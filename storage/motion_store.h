@@ -1,6 +1,6 @@
 // MotionStore: the motion database behind the server, kept in one SQLite file.
 //
-// It persists skeletons, clips (metadata, tags, the raw AMC bytes zlib-compressed, the
+// It persists skeletons, clips (metadata, tags, the raw AMC bytes zstd-compressed, the
 // per-window features), one quantization (run-length symbol sequence + 8-bin histogram) per
 // clip and codebook version, and the codebooks themselves (serialized motionq.v1.Codebook
 // bytes; storage never parses them). Validation of ASF/AMC content is the caller's job:
@@ -29,7 +29,7 @@
 //   ABORTED              the active codebook changed under the caller (re-quantize, retry)
 //   DATA_LOSS            the database file is corrupt
 //   UNAVAILABLE          the database stayed locked longer than the busy timeout
-//   INTERNAL             any other SQLite or zlib failure
+//   INTERNAL             any other SQLite or compression failure
 #ifndef MOTIONQ_STORAGE_MOTION_STORE_H_
 #define MOTIONQ_STORAGE_MOTION_STORE_H_
 
@@ -49,12 +49,12 @@
 namespace motionq::storage {
 
 struct StoreOptions {
-  // Keep the uploaded AMC bytes (zlib-compressed). When false only their hash is kept and
+  // Keep the uploaded AMC bytes (zstd-compressed). When false only their hash is kept and
   // GetRawAmc answers NOT_FOUND.
   bool retain_raw_amc = true;
-  // zlib level for the raw AMC bytes: 1 (fastest) .. 9 (smallest). On CMU AMC text level 1
-  // compresses 2.5x, level 6 2.9x at about 6x the CPU time (see the storage benchmark).
-  int zlib_level = 1;
+  // zstd level for the raw AMC bytes: 1 (fastest) .. 19 (smallest). Uploads wait on it; on CMU
+  // AMC text level 1 compresses 3.2x at about 400 MB/s (see the storage benchmark).
+  int zstd_level = 1;
   // How long a call waits for a lock held by another connection before UNAVAILABLE.
   int busy_timeout_ms = 5000;
 };

@@ -1,25 +1,19 @@
 #include "storage/internal/compression.h"
 
 #include <zlib.h>
+#include <zstd.h>
+
+#include <memory>
 
 #include "absl/strings/str_cat.h"
 
 namespace motionq::storage::internal {
+namespace {
 
-absl::StatusOr<std::string> ZlibCompress(std::string_view bytes, int level) {
-  if (level < 1 || level > 9) {
-    return absl::InvalidArgumentError(absl::StrCat("zlib level ", level, " is not in 1..9"));
-  }
-  uLongf size = compressBound(static_cast<uLong>(bytes.size()));
-  std::string out(size, '\0');
-  int code = compress2(reinterpret_cast<Bytef*>(out.data()), &size,
-                       reinterpret_cast<const Bytef*>(bytes.data()),
-                       static_cast<uLong>(bytes.size()), level);
-  if (code != Z_OK) {
-    return absl::InternalError(absl::StrCat("zlib compress2 failed with code ", code));
-  }
-  out.resize(size);
-  return out;
+absl::Status SizeMismatch(RawCodec codec, std::size_t expected_size, std::string_view detail) {
+  return absl::DataLossError(
+      absl::StrCat("stored raw AMC does not expand to its recorded ", expected_size, " bytes (",
+                   std::string(RawCodecName(codec)), ": ", std::string(detail), ")"));
 }
 
 absl::StatusOr<std::string> ZlibDecompress(std::string_view compressed, std::size_t expected_size) {
@@ -27,14 +21,79 @@ absl::StatusOr<std::string> ZlibDecompress(std::string_view compressed, std::siz
   uLongf size = static_cast<uLongf>(expected_size);
   // A one-byte scratch keeps the destination pointer valid when the expected size is 0.
   Bytef scratch = 0;
-  int code = uncompress(expected_size == 0 ? &scratch : reinterpret_cast<Bytef*>(out.data()), &size,
-                        reinterpret_cast<const Bytef*>(compressed.data()),
-                        static_cast<uLong>(compressed.size()));
+  const int code = uncompress(expected_size == 0 ? &scratch : reinterpret_cast<Bytef*>(out.data()),
+                              &size, reinterpret_cast<const Bytef*>(compressed.data()),
+                              static_cast<uLong>(compressed.size()));
   if (code != Z_OK || size != expected_size) {
-    return absl::DataLossError(absl::StrCat("stored raw AMC does not inflate to its recorded ",
-                                            expected_size, " bytes (zlib code ", code, ")"));
+    return SizeMismatch(RawCodec::kZlib, expected_size, absl::StrCat("code ", code));
   }
   return out;
+}
+
+absl::StatusOr<std::string> ZstdDecompress(std::string_view compressed, std::size_t expected_size) {
+  // The frame's own content size is not trusted: the output buffer is the recorded size, and
+  // a frame that needs more (or gives less) is reported, not followed.
+  std::string out(expected_size, '\0');
+  const std::size_t size =
+      ZSTD_decompress(out.data(), out.size(), compressed.data(), compressed.size());
+  if (ZSTD_isError(size)) {
+    return SizeMismatch(RawCodec::kZstd, expected_size, ZSTD_getErrorName(size));
+  }
+  if (size != expected_size) {
+    return SizeMismatch(RawCodec::kZstd, expected_size, absl::StrCat("got ", size, " bytes"));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string_view RawCodecName(RawCodec codec) {
+  switch (codec) {
+    case RawCodec::kZlib:
+      return "zlib";
+    case RawCodec::kZstd:
+      return "zstd";
+  }
+  return "unknown";
+}
+
+absl::StatusOr<RawCodec> ParseRawCodec(std::string_view name) {
+  for (RawCodec codec : {RawCodec::kZlib, RawCodec::kZstd}) {
+    if (name == RawCodecName(codec)) return codec;
+  }
+  return absl::DataLossError(
+      absl::StrCat("stored raw AMC has an unknown codec \"", std::string(name), "\""));
+}
+
+absl::StatusOr<std::string> ZstdCompress(std::string_view bytes, int level) {
+  if (level < kMinZstdLevel || level > kMaxZstdLevel) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("zstd level ", level, " is not in ", kMinZstdLevel, "..", kMaxZstdLevel));
+  }
+  // A frame checksum, so that a damaged row is DATA_LOSS rather than wrong text of the right size.
+  std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> context(ZSTD_createCCtx(), ZSTD_freeCCtx);
+  if (context == nullptr) return absl::ResourceExhaustedError("zstd: out of memory");
+  ZSTD_CCtx_setParameter(context.get(), ZSTD_c_compressionLevel, level);
+  ZSTD_CCtx_setParameter(context.get(), ZSTD_c_checksumFlag, 1);
+  std::string out(ZSTD_compressBound(bytes.size()), '\0');
+  const std::size_t size =
+      ZSTD_compress2(context.get(), out.data(), out.size(), bytes.data(), bytes.size());
+  if (ZSTD_isError(size)) {
+    return absl::InternalError(absl::StrCat("zstd compression failed: ", ZSTD_getErrorName(size)));
+  }
+  out.resize(size);
+  return out;
+}
+
+absl::StatusOr<std::string> Decompress(RawCodec codec, std::string_view compressed,
+                                       std::size_t expected_size) {
+  switch (codec) {
+    case RawCodec::kZlib:
+      return ZlibDecompress(compressed, expected_size);
+    case RawCodec::kZstd:
+      return ZstdDecompress(compressed, expected_size);
+  }
+  return absl::InternalError("unknown raw AMC codec");
 }
 
 }  // namespace motionq::storage::internal

@@ -10,7 +10,7 @@ namespace motionq::storage::internal {
 namespace {
 
 // kMigrations[i] takes the schema from version i to version i + 1.
-constexpr std::array<std::string_view, 2> kMigrations = {
+constexpr std::array<std::string_view, 3> kMigrations = {
     // v1: the tables.
     R"sql(
 CREATE TABLE skeletons (
@@ -75,6 +75,11 @@ CREATE INDEX clips_by_label ON clips (label);
 CREATE INDEX clips_by_subject ON clips (subject);
 CREATE INDEX clip_tags_by_pair ON clip_tags (key, value);
 CREATE INDEX quantizations_by_version ON quantizations (codebook_version, clip_id);
+)sql",
+    // v3: raw AMC rows name their codec; earlier rows are zlib, new ones zstd.
+    R"sql(
+ALTER TABLE clip_raw_amc RENAME COLUMN zlib TO compressed;
+ALTER TABLE clip_raw_amc ADD COLUMN codec TEXT NOT NULL DEFAULT 'zlib';
 )sql",
 };
 

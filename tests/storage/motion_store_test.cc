@@ -411,7 +411,7 @@ TEST(MotionStoreTest, RejectsMalformedInputAndStoresNothing) {
   EXPECT_EQ(testing::CountRows(path, "codebooks"), 0);
 
   StoreOptions bad_level;
-  bad_level.zlib_level = 0;
+  bad_level.zstd_level = 0;
   EXPECT_EQ(MotionStore::Open(path, bad_level).status().code(), absl::StatusCode::kInvalidArgument);
 }
 

@@ -1,5 +1,7 @@
 #include "storage/internal/schema.h"
 
+#include <zlib.h>
+
 #include <filesystem>
 
 #include "gmock/gmock.h"
@@ -21,16 +23,28 @@ std::unique_ptr<Connection> RawConnection(const std::string& path) {
   return connection.ok() ? std::move(*connection) : nullptr;
 }
 
-// Rows written with the v1 table layout, the oldest any later version must carry forward.
+constexpr std::string_view kOldAmc = ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 1 2 3 4 5 6\n";
+
+// Rows written with the v1 table layout, the oldest any later version must carry forward; its
+// raw AMC is a zlib stream, as versions 1 and 2 stored it.
 void SeedV1Rows(Connection& db) {
   ASSERT_TRUE(db.Execute(R"sql(
     INSERT INTO skeletons VALUES (1, 'old', ':name old', 'hash-old', 'root:tx', 1000);
     INSERT INTO clips VALUES (1, 1, 'old_clip', 'subj', 'walk', 120.0, 75, 'clip-hash', 2000,
-                              2, 0.5, 0.125, 0);
+                              2, 0.5, 0.125, 1);
     INSERT INTO clip_tags VALUES (1, 'site', 'clinic');
     INSERT INTO clip_features VALUES (1, zeroblob(48));
   )sql")
                   .ok());
+  uLongf size = compressBound(kOldAmc.size());
+  std::string zlib(size, '\0');
+  ASSERT_EQ(compress2(reinterpret_cast<Bytef*>(zlib.data()), &size,
+                      reinterpret_cast<const Bytef*>(kOldAmc.data()), kOldAmc.size(), 1),
+            Z_OK);
+  zlib.resize(size);
+  auto insert = db.Prepare("INSERT INTO clip_raw_amc (clip_id, size, zlib) VALUES (1, ?, ?)");
+  ASSERT_TRUE(insert.ok());
+  ASSERT_TRUE((*insert)->BindInt64(1, kOldAmc.size()).BindBlob(2, zlib).Run().ok());
 }
 
 TEST(SchemaTest, OpensANewFileAndAnEmptyFileAtTheLatestVersion) {
@@ -74,6 +88,9 @@ TEST(SchemaTest, MigratesFromEveryEarlierVersion) {
       auto features = (*store)->GetFeatures(1);
       ASSERT_TRUE(features.ok());
       EXPECT_EQ(features->rows(), 2);
+      auto raw = (*store)->GetRawAmc(1);
+      ASSERT_TRUE(raw.ok()) << raw.status();
+      EXPECT_EQ(*raw, kOldAmc);
     }
     // The migrated file takes new writes and serves filtered listings.
     auto skeleton = (*store)->PutSkeleton(testing::MakeSkeleton("new"));
@@ -86,7 +103,7 @@ TEST(SchemaTest, MigratesFromEveryEarlierVersion) {
     ASSERT_TRUE(page.ok());
     EXPECT_EQ(page->clips.size(), from >= 1 ? 2u : 1u);
 
-    // Every version's objects exist: v2's indexes are the marker of the last step.
+    // Every version's objects exist: v2's indexes and v3's raw AMC columns.
     auto db = RawConnection(path);
     ASSERT_NE(db, nullptr);
     auto indexes = db->QueryInt64(
@@ -94,6 +111,11 @@ TEST(SchemaTest, MigratesFromEveryEarlierVersion) {
         "'clips_by_subject', 'clip_tags_by_pair', 'quantizations_by_version')");
     ASSERT_TRUE(indexes.ok());
     EXPECT_EQ(*indexes, 4);
+    auto raw_columns = db->QueryInt64(
+        "SELECT count(*) FROM pragma_table_info('clip_raw_amc') WHERE name IN ('compressed', "
+        "'codec')");
+    ASSERT_TRUE(raw_columns.ok());
+    EXPECT_EQ(*raw_columns, 2);
   }
 }
 

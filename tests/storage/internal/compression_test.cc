@@ -1,40 +1,93 @@
 #include "storage/internal/compression.h"
 
+#include <zlib.h>
+
 #include "gtest/gtest.h"
 
 namespace motionq::storage::internal {
 namespace {
 
-TEST(CompressionTest, RoundTripsAndShrinksText) {
+std::string AmcLikeText() {
   std::string text;
   for (int i = 0; i < 2000; ++i) text += "lfemur -12.5 3.25 " + std::to_string(i % 97) + "\n";
-  for (int level : {1, 6, 9}) {
-    auto compressed = ZlibCompress(text, level);
+  return text;
+}
+
+// What schema versions 1 and 2 stored: a zlib stream from compress2.
+std::string ZlibStream(std::string_view bytes) {
+  uLongf size = compressBound(static_cast<uLong>(bytes.size()));
+  std::string out(size, '\0');
+  EXPECT_EQ(
+      compress2(reinterpret_cast<Bytef*>(out.data()), &size,
+                reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uLong>(bytes.size()), 1),
+      Z_OK);
+  out.resize(size);
+  return out;
+}
+
+TEST(CompressionTest, ZstdRoundTripsAndShrinksText) {
+  const std::string text = AmcLikeText();
+  for (int level : {kMinZstdLevel, 3, kMaxZstdLevel}) {
+    auto compressed = ZstdCompress(text, level);
     ASSERT_TRUE(compressed.ok());
     EXPECT_LT(compressed->size(), text.size() / 4) << "level " << level;
-    auto restored = ZlibDecompress(*compressed, text.size());
+    auto restored = Decompress(RawCodec::kZstd, *compressed, text.size());
     ASSERT_TRUE(restored.ok()) << restored.status();
     EXPECT_EQ(*restored, text);
   }
 }
 
-TEST(CompressionTest, EmptyInputRoundTrips) {
-  auto compressed = ZlibCompress("", 6);
-  ASSERT_TRUE(compressed.ok());
-  auto restored = ZlibDecompress(*compressed, 0);
+TEST(CompressionTest, ZlibRowsOfEarlierSchemasStayReadable) {
+  const std::string text = AmcLikeText();
+  auto restored = Decompress(RawCodec::kZlib, ZlibStream(text), text.size());
   ASSERT_TRUE(restored.ok()) << restored.status();
-  EXPECT_EQ(*restored, "");
+  EXPECT_EQ(*restored, text);
 }
 
-TEST(CompressionTest, DamagedOrMisSizedDataIsDataLoss) {
-  auto compressed = ZlibCompress("some AMC text some AMC text some AMC text", 6);
+TEST(CompressionTest, EmptyInputRoundTrips) {
+  auto compressed = ZstdCompress("", 1);
   ASSERT_TRUE(compressed.ok());
-  EXPECT_EQ(ZlibDecompress(*compressed, 10).status().code(), absl::StatusCode::kDataLoss);
-  EXPECT_EQ(ZlibDecompress(*compressed, 100).status().code(), absl::StatusCode::kDataLoss);
-  std::string damaged = *compressed;
-  damaged[damaged.size() / 2] ^= 0x5a;
-  EXPECT_EQ(ZlibDecompress(damaged, 41).status().code(), absl::StatusCode::kDataLoss);
-  EXPECT_EQ(ZlibCompress("x", 0).status().code(), absl::StatusCode::kInvalidArgument);
+  for (auto [codec, bytes] :
+       {std::pair{RawCodec::kZstd, *compressed}, std::pair{RawCodec::kZlib, ZlibStream("")}}) {
+    auto restored = Decompress(codec, bytes, 0);
+    ASSERT_TRUE(restored.ok()) << RawCodecName(codec) << ": " << restored.status();
+    EXPECT_EQ(*restored, "");
+  }
+}
+
+TEST(CompressionTest, DamagedMisSizedOrPaddedDataIsDataLoss) {
+  const std::string text = "some AMC text some AMC text some AMC text";
+  auto zstd = ZstdCompress(text, 1);
+  ASSERT_TRUE(zstd.ok());
+  for (auto [codec, bytes] :
+       {std::pair{RawCodec::kZstd, *zstd}, std::pair{RawCodec::kZlib, ZlibStream(text)}}) {
+    SCOPED_TRACE(RawCodecName(codec));
+    EXPECT_EQ(Decompress(codec, bytes, 10).status().code(), absl::StatusCode::kDataLoss);
+    EXPECT_EQ(Decompress(codec, bytes, 100).status().code(), absl::StatusCode::kDataLoss);
+    EXPECT_EQ(Decompress(codec, bytes.substr(0, bytes.size() - 3), text.size()).status().code(),
+              absl::StatusCode::kDataLoss);
+    std::string damaged = bytes;
+    damaged[damaged.size() / 2] ^= 0x5a;
+    EXPECT_EQ(Decompress(codec, damaged, text.size()).status().code(), absl::StatusCode::kDataLoss);
+  }
+  EXPECT_EQ(Decompress(RawCodec::kZstd, *zstd + "junk", text.size()).status().code(),
+            absl::StatusCode::kDataLoss);
+}
+
+TEST(CompressionTest, CodecNamesRoundTripAndUnknownOnesAreDataLoss) {
+  for (RawCodec codec : {RawCodec::kZlib, RawCodec::kZstd}) {
+    auto parsed = ParseRawCodec(RawCodecName(codec));
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(*parsed, codec);
+  }
+  EXPECT_EQ(ParseRawCodec("lzma").status().code(), absl::StatusCode::kDataLoss);
+}
+
+TEST(CompressionTest, ZstdLevelOutsideItsRangeIsInvalidArgument) {
+  EXPECT_EQ(ZstdCompress("x", kMinZstdLevel - 1).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(ZstdCompress("x", kMaxZstdLevel + 1).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace
