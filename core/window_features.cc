@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <span>
 #include <vector>
@@ -36,15 +37,72 @@ struct PartData {
 // the torso (a walk covers ~100 units/s); per frame, it would depend on the rate.
 constexpr double kVelocityTimeUnit = 1.0 / 120.0;
 
-// One output column: its motion channel, where its next frame goes, and its running state.
-struct Column {
-  int channel = 0;
-  double* out = nullptr;  // advanced by `stride` per frame
-  Eigen::Index stride = 0;
-  double previous_raw = 0;
-  double offset = 0;     // accumulated unwrapping correction
-  double reference = 0;  // frame 0's value, subtracted when centring (keeps running sums small)
+// One part's per-column transform as Double4 lanes over its padded columns, so that every
+// value of a frame takes the same branch-free path
+//   value = ((raw + offset) - reference) * keep + (raw - previous) * velocity_scale.
+// Plain columns have offset 0 and keep 1; unwrapped angles collect whole turns in `offset`
+// (the only lanes whose half_turn is finite); root translation as velocity has keep 0. The
+// reference is frame 0's value when centring (it keeps the running sums small), else 0.
+// Padding lanes read the first column's channel and give 0 (keep and velocity_scale 0).
+struct PartTransform {
+  explicit PartTransform(int padded_width)
+      : channels(padded_width),
+        raw(padded_width),
+        previous(padded_width),
+        jump(padded_width),
+        offset(padded_width),
+        reference(padded_width),
+        keep(padded_width),
+        velocity_scale(padded_width),
+        half_turn(padded_width, std::numeric_limits<double>::infinity()) {}
+
+  int width = 0;              // columns before padding
+  std::vector<int> channels;  // motion channel per column
+  std::vector<double> raw;    // this frame's values, gathered from the motion row
+  std::vector<double> previous, jump, offset, reference, keep, velocity_scale, half_turn;
 };
+
+// Writes one frame of one part to `out` (padded width). Locals hold the arrays' addresses:
+// through the members, every store would make the compiler reload them.
+__attribute__((target_clones("avx2", "default"))) void TransformFrame(const double* row,
+                                                                      double period,
+                                                                      PartTransform& t,
+                                                                      double* out) {
+  using internal::AsDouble4;
+  using internal::Double4;
+  const int vectors = static_cast<int>(t.raw.size()) / internal::kDouble4Lanes;
+  const int* __restrict channels = t.channels.data();
+  Double4* __restrict raw4 = AsDouble4(t.raw.data());
+  Double4* __restrict previous4 = AsDouble4(t.previous.data());
+  Double4* __restrict jump4 = AsDouble4(t.jump.data());
+  const Double4* __restrict half_turn4 = AsDouble4(t.half_turn.data());
+  // Jumps first: a wrapped angle must move its offset before its value is written.
+  decltype(Double4{} > Double4{}) turned{};
+  for (int v = 0; v < vectors; ++v) {
+    const int* c = channels + v * internal::kDouble4Lanes;
+    const Double4 raw = {row[c[0]], row[c[1]], row[c[2]], row[c[3]]};
+    const Double4 step = raw - previous4[v];
+    raw4[v] = raw;
+    jump4[v] = step;
+    previous4[v] = raw;
+    turned = turned | (step > half_turn4[v]) | (step < -half_turn4[v]);
+  }
+  if (turned[0] | turned[1] | turned[2] | turned[3]) {  // rare: some angle wrapped around
+    for (int j = 0; j < t.width; ++j) {
+      if (std::abs(t.jump[j]) > t.half_turn[j]) {
+        t.offset[j] -= period * std::round(t.jump[j] / period);
+      }
+    }
+  }
+  const Double4* __restrict offset4 = AsDouble4(t.offset.data());
+  const Double4* __restrict reference4 = AsDouble4(t.reference.data());
+  const Double4* __restrict keep4 = AsDouble4(t.keep.data());
+  const Double4* __restrict velocity_scale4 = AsDouble4(t.velocity_scale.data());
+  Double4* __restrict out4 = AsDouble4(out);
+  for (int v = 0; v < vectors; ++v) {
+    out4[v] = ((raw4[v] + offset4[v]) - reference4[v]) * keep4[v] + jump4[v] * velocity_scale4[v];
+  }
+}
 
 // The first non-finite value among `channels` in `row`, as an error.
 absl::Status NonFiniteError(const double* row, int frame, std::span<const int> channels) {
@@ -71,9 +129,8 @@ __attribute__((target_clones("avx2", "default"))) bool AllFinite(const double* v
 }
 
 // One pass over the frames in storage order (the motion is row-major), writing every part.
-// Columns are grouped by transform (plain, unwrapped angle, velocity), and their state starts
-// at frame 0, so that the per-value loops carry no per-column or first-frame branches: this
-// pass touches every value and used to cost as much as all the eigen-solves.
+// This pass touches every value and used to cost as much as all the eigen-solves: hence one
+// vectorised path for all columns (PartTransform) instead of a loop per kind of column.
 absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
                            FeatureVariant variant, std::array<PartData, kBodyPartCount>& out) {
   const int frames = motion.frame_count();
@@ -82,30 +139,32 @@ absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
   for (int c : parts.root_translation_columns) is_translation[c] = 1;
   for (int c : parts.rotation_columns) is_rotation[c] = 1;
   const double period = motion.angle_unit == AngleUnit::kDegrees ? 360.0 : 2 * std::numbers::pi;
-  const double velocity_scale = motion.fps * kVelocityTimeUnit;
   const double* first_row = motion.values.data();
   // In part order, so that errors name the same channel as a column-by-column scan would.
   std::vector<int> used;
-  std::vector<Column> plain, unwrapped, velocity;
+  std::vector<PartTransform> transforms;
   for (int p = 0; p < kBodyPartCount; ++p) {
     const int width = static_cast<int>(parts.columns[p].size());
     out[p].values.resize(frames, internal::PadToDouble4(width));
-    out[p].values.rightCols(out[p].values.cols() - width).setZero();
-    for (size_t j = 0; j < parts.columns[p].size(); ++j) {
+    PartTransform& t = transforms.emplace_back(static_cast<int>(out[p].values.cols()));
+    t.width = width;
+    for (int j = 0; j < static_cast<int>(t.channels.size()); ++j) {
+      t.channels[j] = parts.columns[p][j < width ? j : 0];
+      t.previous[j] = first_row[t.channels[j]];
+    }
+    for (int j = 0; j < width; ++j) {
       const int c = parts.columns[p][j];
-      Column column{.channel = c,
-                    .out = out[p].values.data() + j,
-                    .stride = out[p].values.cols(),
-                    .previous_raw = first_row[c]};
       used.push_back(c);
       if (UsesVelocity(variant) && is_translation[c]) {
-        velocity.push_back(column);
-      } else if (variant == FeatureVariant::kCenteredVelocityUnwrapped && is_rotation[c]) {
-        column.reference = first_row[c];
-        unwrapped.push_back(column);
+        t.velocity_scale[j] = motion.fps * kVelocityTimeUnit;  // keep stays 0
       } else {
-        if (IsCentered(variant)) column.reference = first_row[c];
-        plain.push_back(column);
+        t.keep[j] = 1;
+        if (variant == FeatureVariant::kCenteredVelocityUnwrapped && is_rotation[c]) {
+          t.reference[j] = first_row[c];
+          t.half_turn[j] = 0.5 * period;
+        } else if (IsCentered(variant)) {
+          t.reference[j] = first_row[c];
+        }
       }
     }
   }
@@ -119,26 +178,16 @@ absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
   }
   for (int f = 0; f < frames; ++f) {
     const double* row = motion.values.data() + static_cast<size_t>(f) * channels;
-    for (Column& column : plain) {
-      *column.out = row[column.channel] - column.reference;
-      column.out += column.stride;
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      TransformFrame(row, period, transforms[p], out[p].values.row(f).data());
     }
-    for (Column& column : unwrapped) {
-      const double raw = row[column.channel];
-      const double jump = raw - column.previous_raw;
-      if (std::abs(jump) > 0.5 * period) column.offset -= period * std::round(jump / period);
-      column.previous_raw = raw;
-      *column.out = raw + column.offset - column.reference;
-      column.out += column.stride;
-    }
-    // The backward difference needs a previous frame: frame 0 takes frame 1's velocity.
-    for (Column& column : velocity) {
-      const double raw = row[column.channel];
-      const double value = (raw - column.previous_raw) * velocity_scale;
-      if (f == 1) column.out[-column.stride] = value;
-      column.previous_raw = raw;
-      *column.out = value;
-      column.out += column.stride;
+  }
+  // The backward difference needs a previous frame: frame 0 takes frame 1's velocity.
+  if (frames > 1) {
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      for (int j = 0; j < transforms[p].width; ++j) {
+        if (transforms[p].velocity_scale[j] != 0) out[p].values(0, j) = out[p].values(1, j);
+      }
     }
   }
   return absl::OkStatus();
