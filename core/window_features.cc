@@ -207,9 +207,9 @@ int UpperVectors(int j) { return j / internal::kDouble4Lanes + 1; }
 
 // Adds the outer products (upper triangle, see UpperVectors) and the sum of `rows` consecutive
 // rows of the row-major frames x d matrix `x` (d a multiple of 4) to `gram` and `sum`; this
-// beats Eigen's blocked rank update (packing included) at d <= 24. Four frames per pass over
-// the Gram matrix quarter its loads and stores; `zero_row` (d zeros) pads the last pass, which
-// is cheaper than single-frame passes for the 1 to 3 left over.
+// beats Eigen's blocked rank update (packing included) at d <= 24. Eight frames per pass over
+// the Gram matrix cut its loads and stores to an eighth; `zero_row` (d zeros) pads the last
+// pass, which is cheaper than single-frame passes for the few left over.
 __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* __restrict x,
                                                                  int rows, int d,
                                                                  const double* __restrict zero_row,
@@ -217,28 +217,32 @@ __attribute__((target_clones("avx2", "default"))) void AddFrames(const double* _
                                                                  double* __restrict sum) {
   using internal::AsDouble4;
   using internal::Double4;
+  constexpr int kFramesPerPass = 8;
   const int vectors = d / internal::kDouble4Lanes;
-  for (int f = 0; f < rows; f += 4) {
-    const auto row = [&](int k) {
-      return f + k < rows ? x + static_cast<std::ptrdiff_t>(f + k) * d : zero_row;
-    };
-    const double* r0 = row(0);
-    const double* r1 = row(1);
-    const double* r2 = row(2);
-    const double* r3 = row(3);
-    const Double4* v0 = AsDouble4(r0);
-    const Double4* v1 = AsDouble4(r1);
-    const Double4* v2 = AsDouble4(r2);
-    const Double4* v3 = AsDouble4(r3);
+  for (int f = 0; f < rows; f += kFramesPerPass) {
+    const double* r[kFramesPerPass];
+    for (int k = 0; k < kFramesPerPass; ++k) {
+      r[k] = f + k < rows ? x + static_cast<std::ptrdiff_t>(f + k) * d : zero_row;
+    }
     for (int j = 0; j < d; ++j) {
       Double4* column = AsDouble4(gram + static_cast<std::ptrdiff_t>(j) * d);
-      const double a0 = r0[j], a1 = r1[j], a2 = r2[j], a3 = r3[j];
+      Double4 factor[kFramesPerPass];  // x_j of each frame, in every lane
+#pragma GCC unroll 8
+      for (int k = 0; k < kFramesPerPass; ++k) factor[k] = Double4{} + r[k][j];
       for (int v = 0; v < UpperVectors(j); ++v) {
-        column[v] += (v0[v] * a0 + v1[v] * a1) + (v2[v] * a2 + v3[v] * a3);
+        Double4 products = AsDouble4(r[0])[v] * factor[0];
+#pragma GCC unroll 8
+        for (int k = 1; k < kFramesPerPass; ++k) products += AsDouble4(r[k])[v] * factor[k];
+        column[v] += products;
       }
     }
     Double4* sums = AsDouble4(sum);
-    for (int v = 0; v < vectors; ++v) sums[v] += (v0[v] + v1[v]) + (v2[v] + v3[v]);
+    for (int v = 0; v < vectors; ++v) {
+      Double4 frames = AsDouble4(r[0])[v];
+#pragma GCC unroll 8
+      for (int k = 1; k < kFramesPerPass; ++k) frames += AsDouble4(r[k])[v];
+      sums[v] += frames;
+    }
   }
 }
 
@@ -260,11 +264,17 @@ __attribute__((target_clones("avx2", "default"))) void WindowMatrix(
       out[v] = (end[v] - start[v]) * inverse_n - means[v] * mean[j];
     }
   }
-  // x_i x_j = x_j x_i exactly, so the mirror equals what the lower triangle would have summed.
-  for (int j = 0; j < d; ++j) {
-    for (int i = UpperVectors(j) * internal::kDouble4Lanes; i < d; ++i) {
-      window[static_cast<std::ptrdiff_t>(j) * d + i] =
-          window[static_cast<std::ptrdiff_t>(i) * d + j];
+  // The blocks of column i above its diagonal block hold row i of the lower triangle; since
+  // x_i x_j = x_j x_i exactly, the mirror equals what the lower triangle would have summed.
+  for (int i = 0; i < d; ++i) {
+    const Double4* column = AsDouble4(window + static_cast<std::ptrdiff_t>(i) * d);
+    for (int v = 0; v + 1 < UpperVectors(i); ++v) {
+      const Double4 block = column[v];  // rows 4v to 4v + 3
+      double* lower = window + static_cast<std::ptrdiff_t>(v) * internal::kDouble4Lanes * d + i;
+      lower[0] = block[0];
+      lower[d] = block[1];
+      lower[2 * d] = block[2];
+      lower[3 * d] = block[3];
     }
   }
 }
