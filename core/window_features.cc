@@ -312,7 +312,8 @@ void PartFeatures(const RowMatrixXd& x, const WindowGeometry& geometry, bool cen
     while (next_start < window_count && next_start * geometry.stride_frames <= end) {
       advance_to(next_start * geometry.stride_frames);
       RunningSums& snapshot = ring[next_start % ring_size];
-      snapshot.gram = running.gram;
+      // A memmove: Eigen's assignment loop is SSE2 code here, several times the instructions.
+      std::copy_n(running.gram.data(), running.gram.size(), snapshot.gram.data());
       snapshot.sum = running.sum;
       ++next_start;
     }
