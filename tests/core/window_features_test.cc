@@ -77,6 +77,30 @@ TEST_P(SigmaTest, MatchesJacobiSvdOnRandomWindows) {
 INSTANTIATE_TEST_SUITE_P(RawAndCentered, SigmaTest,
                          ::testing::Values(FeatureVariant::kRaw, FeatureVariant::kCentered));
 
+// Parts are padded with zero columns to a multiple of 4 inside ExtractFeatures; widths that
+// leave 3 padding columns (1, 5, 9) must give the same singular values as the plain window.
+TEST_P(SigmaTest, MatchesJacobiSvdForPartWidthsThatNeedPadding) {
+  BodyPartChannels parts;
+  parts.columns = {std::vector<int>{0}, std::vector<int>{1, 2, 3, 4, 5},
+                   std::vector<int>{6, 7, 8, 9, 10, 11, 12, 13, 14}};
+  parts.channel_count = 15;
+  const Motion motion = RandomMotion(15, 203, 120, 11);
+  FeatureConfig config;
+  config.window_seconds = 0.1;   // 12 frames
+  config.stride_seconds = 0.04;  // 5 frames
+  config.variant = GetParam();
+  absl::StatusOr<FeatureMatrix> features = ExtractFeatures(motion, parts, config);
+  ASSERT_TRUE(features.ok()) << features.status();
+  ASSERT_EQ(features->rows(), 1 + (203 - 12) / 5);
+  for (Eigen::Index k = 0; k < features->rows(); ++k) {
+    for (int p = 0; p < kBodyPartCount; ++p) {
+      const double expected = ReferenceFeature(motion, parts.columns[p], static_cast<int>(k) * 5,
+                                               12, GetParam() != FeatureVariant::kRaw);
+      EXPECT_NEAR((*features)(k, p), expected, 1e-7 * expected) << "window " << k << " part " << p;
+    }
+  }
+}
+
 TEST(LargestEigenvalueTest, MatchesSelfAdjointSolverWithWarmStarts) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> normal(0, 1);
