@@ -47,6 +47,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
+#include "server/malloc_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
 
@@ -130,8 +131,9 @@ void Populate(MotionEngine& engine, int clips, const std::string& asf) {
     clip.metadata.fps = 120;
     clip.metadata.frame_count = static_cast<std::int64_t>(features.rows()) * 15 + 45;
     clip.metadata.skeleton_id = skeleton_id->id;
-    const std::string bytes = "synthetic clip " + std::to_string(i);
-    clip.amc_bytes = bytes;
+    auto amc = engine.store().EncodeAmc("synthetic clip " + std::to_string(i));
+    Check(amc.status(), "EncodeAmc");
+    clip.amc = *std::move(amc);
     clip.features = std::move(features);
     clip.window_seconds = config.window_seconds;
     clip.stride_seconds = config.stride_seconds;
@@ -233,6 +235,7 @@ long ProcStatusKb(const char* field) {
 }
 
 int Run(const Flags& flags) {
+  TuneMallocForLargeUploads();  // as motionq-server does
   const std::string data = MOTIONQ_TEST_DATA_DIR;
   const std::filesystem::path dir =
       std::filesystem::path(flags.db_dir) / ("motionq-server-bench-" + std::to_string(getpid()));

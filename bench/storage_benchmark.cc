@@ -108,7 +108,6 @@ void BM_IngestClip(benchmark::State& state) {
   NewClip clip;
   clip.metadata = {"",    "86",    "walk",      {{"session", "1"}, {"site", "bench"}},
                    120.0, kFrames, skeleton->id};
-  clip.amc_bytes = amc;
   clip.features = SyntheticFeatures(rng);
   clip.window_seconds = 0.5;
   clip.stride_seconds = 0.125;
@@ -116,6 +115,12 @@ void BM_IngestClip(benchmark::State& state) {
   std::int64_t n = 0;
   for (auto _ : state) {
     clip.metadata.name = "clip-" + std::to_string(n++);  // a new identity each time
+    auto encoded = (*store)->EncodeAmc(amc);  // hashing and compression are part of ingest
+    if (!encoded.ok()) {
+      state.SkipWithError("EncodeAmc failed");
+      break;
+    }
+    clip.amc = *std::move(encoded);
     auto put = (*store)->PutClip(clip);
     if (!put.ok() || put->already_existed) {
       state.SkipWithError("PutClip failed");

@@ -16,6 +16,7 @@
 #define MOTIONQ_SERVER_HISTOGRAM_INDEX_H_
 
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <shared_mutex>
@@ -40,6 +41,9 @@ struct IndexedClipInfo {
   std::string subject;
   Tags tags;
   Histogram histogram{};
+  // Per-window features normalised under the index's codebook, for DTW re-ranking without a
+  // database read per candidate; shared, never modified. Null when not loaded.
+  std::shared_ptr<const FeatureMatrix> features;
 };
 
 // Exact-match restriction of a search; an unset field matches everything.

@@ -17,6 +17,8 @@ namespace {
 
 constexpr std::size_t kMaxNameBytes = 256;
 constexpr double kMaxFps = 10000;
+// The DTW settings of the evaluated default configuration (core/README.md).
+constexpr DtwOptions kRerankDtw = RetrievalOptions{}.dtw;
 
 absl::Status Annotate(const absl::Status& status, std::string_view context) {
   return absl::Status(status.code(), absl::StrCat(std::string(context), ": ", status.message()));
@@ -45,8 +47,15 @@ absl::Status ValidateClipLabels(const ClipLabels& labels) {
 namespace {
 
 IndexedClipInfo InfoOf(std::int64_t clip_id, const storage::ClipMetadata& metadata,
-                       const Histogram& histogram) {
-  return {clip_id, metadata.name, metadata.label, metadata.subject, metadata.tags, histogram};
+                       const Histogram& histogram,
+                       std::shared_ptr<const FeatureMatrix> normalised_features) {
+  return {clip_id,
+          metadata.name,
+          metadata.label,
+          metadata.subject,
+          metadata.tags,
+          histogram,
+          std::move(normalised_features)};
 }
 
 std::int64_t FileSizeOrZero(const std::string& path) {
@@ -76,17 +85,18 @@ std::string ChannelLayoutOf(const Skeleton& skeleton) {
 
 ClipAssembler::ClipAssembler(std::shared_ptr<const ResolvedSkeleton> skeleton,
                              std::shared_ptr<const ActiveCodebook> codebook, std::string name,
-                             double fps, std::size_t max_bytes, bool keep_bytes)
+                             double fps, std::size_t max_bytes,
+                             std::unique_ptr<internal::AmcEncodingThread> encoding)
     : skeleton_(std::move(skeleton)),
       codebook_(std::move(codebook)),
       name_(std::move(name)),
       fps_(fps),
       max_bytes_(max_bytes),
-      keep_bytes_(keep_bytes),
+      encoding_(std::move(encoding)),
       reader_(skeleton_->skeleton,
               AmcReaderOptions{.source_name = name_, .fps = fps, .max_bytes = max_bytes + 1}) {}
 
-absl::Status ClipAssembler::Feed(std::string_view chunk) {
+absl::Status ClipAssembler::Feed(std::string chunk) {
   if (!status_.ok()) return status_;
   bytes_ += chunk.size();
   if (bytes_ > max_bytes_) {
@@ -94,8 +104,9 @@ absl::Status ClipAssembler::Feed(std::string_view chunk) {
         absl::StrCat(name_, ": the upload exceeds the server's limit of ", max_bytes_, " bytes"));
     return status_;
   }
-  if (keep_bytes_) amc_bytes_.append(chunk);
-  status_ = reader_.Feed(chunk);
+  auto shared = std::make_shared<const std::string>(std::move(chunk));
+  if (encoding_ != nullptr) encoding_->Append(shared);
+  status_ = reader_.Feed(*shared);
   return status_;
 }
 
@@ -107,11 +118,13 @@ absl::StatusOr<AssembledClip> ClipAssembler::Finish() {
   AssembledClip clip;
   clip.skeleton = skeleton_;
   clip.codebook = codebook_;
-  clip.amc_bytes = std::move(amc_bytes_);
   clip.fps = fps_;
   clip.frame_count = motion.frame_count();
   clip.quantized = QuantizeFeatures(codebook_->codebook, *features);
   clip.features = *std::move(features);
+  if (encoding_ != nullptr) {
+    MOTIONQ_ASSIGN_OR_RETURN(clip.amc, encoding_->Finish());
+  }
   return clip;
 }
 
@@ -188,13 +201,24 @@ absl::Status MotionEngine::ReloadIndex() {
 
 absl::Status MotionEngine::ReloadIndexLocked() {
   MOTIONQ_ASSIGN_OR_RETURN(storage::ActiveIndex active, store_->LoadActiveIndex());
+  const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
+  std::unordered_map<std::int64_t, std::shared_ptr<const FeatureMatrix>> features;
+  features.reserve(active.clips.size());
+  MOTIONQ_RETURN_IF_ERROR(
+      store_->ForEachFeatures([&](std::int64_t clip_id, const FeatureMatrix& clip_features) {
+        features.emplace(clip_id, std::make_shared<const FeatureMatrix>(
+                                      codebook->codebook.Normalise(clip_features)));
+        return absl::OkStatus();
+      }));
   std::vector<IndexedClipInfo> clips;
   clips.reserve(active.clips.size());
   for (storage::IndexedClip& indexed : active.clips) {
+    auto clip_features = features.find(indexed.clip.id);
     clips.push_back({indexed.clip.id, std::move(indexed.clip.metadata.name),
                      std::move(indexed.clip.metadata.label),
                      std::move(indexed.clip.metadata.subject),
-                     std::move(indexed.clip.metadata.tags), indexed.histogram});
+                     std::move(indexed.clip.metadata.tags), indexed.histogram,
+                     clip_features == features.end() ? nullptr : clip_features->second});
   }
   index_.Reset(active.codebook_version, std::move(clips));
   return absl::OkStatus();
@@ -273,8 +297,13 @@ absl::StatusOr<ClipAssembler> MotionEngine::StartClip(
         absl::StrCat("fps must be a positive number of frames per second (at most ", kMaxFps, ")"));
   }
   if (name.empty()) name = "clip";
+  std::unique_ptr<internal::AmcEncodingThread> encoding;
+  if (for_storage) {
+    MOTIONQ_ASSIGN_OR_RETURN(storage::RawAmcEncoder encoder, store_->NewAmcEncoder());
+    encoding = std::make_unique<internal::AmcEncodingThread>(std::move(encoder));
+  }
   return ClipAssembler(std::move(skeleton), codebook(), std::move(name), fps,
-                       options_.max_upload_bytes, for_storage);
+                       options_.max_upload_bytes, std::move(encoding));
 }
 
 absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabels labels) {
@@ -297,11 +326,13 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
     clip.quantized = QuantizeFeatures(codebook->codebook, clip.features);
   }
   const FeatureConfig& features = codebook->codebook.features();
+  auto normalised_features =
+      std::make_shared<const FeatureMatrix>(codebook->codebook.Normalise(clip.features));
 
   storage::NewClip new_clip;
   new_clip.metadata = {labels.name, labels.subject,   labels.label, labels.tags,
                        clip.fps,    clip.frame_count, skeleton_id};
-  new_clip.amc_bytes = clip.amc_bytes;
+  new_clip.amc = std::move(clip.amc);
   new_clip.features = std::move(clip.features);
   new_clip.window_seconds = features.window_seconds;
   new_clip.stride_seconds = features.stride_seconds;
@@ -323,7 +354,8 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
     stored.histogram = existing.histogram;
     return stored;
   }
-  index_.Upsert(InfoOf(put.id, new_clip.metadata, clip.quantized.histogram));
+  index_.Upsert(
+      InfoOf(put.id, new_clip.metadata, clip.quantized.histogram, std::move(normalised_features)));
   stored.runs = std::move(clip.quantized.runs);
   stored.histogram = clip.quantized.histogram;
   return stored;
@@ -396,18 +428,15 @@ absl::StatusOr<SearchResult> MotionEngine::SearchById(std::int64_t clip_id,
   std::optional<IndexedClipInfo> query = index_.Find(clip_id);
   if (!query) return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
   std::vector<SymbolRun> runs;
-  std::optional<FeatureMatrix> features;
   if (params.rerank == Rerank::kDtwSymbols) {
     MOTIONQ_ASSIGN_OR_RETURN(storage::Quantization quantization,
                              store_->GetQuantization(clip_id, codebook->version));
     runs = std::move(quantization.runs);
-  } else if (params.rerank == Rerank::kDtwFeatures) {
-    MOTIONQ_ASSIGN_OR_RETURN(features, store_->GetFeatures(clip_id));
   }
   std::optional<std::int64_t> exclude;
   if (!params.include_self) exclude = clip_id;
-  MOTIONQ_ASSIGN_OR_RETURN(SearchResult result, Search(query->histogram, std::move(runs), features,
-                                                       exclude, params, codebook));
+  MOTIONQ_ASSIGN_OR_RETURN(SearchResult result, Search(query->histogram, std::move(runs),
+                                                       query->features, exclude, params, codebook));
   result.query_runs.clear();  // reported for examples only; a stored clip has GetClip
   return result;
 }
@@ -415,19 +444,21 @@ absl::StatusOr<SearchResult> MotionEngine::SearchById(std::int64_t clip_id,
 absl::StatusOr<SearchResult> MotionEngine::SearchByExample(const AssembledClip& example,
                                                            const SearchParams& params) {
   std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
+  auto normalised =
+      std::make_shared<const FeatureMatrix>(codebook->codebook.Normalise(example.features));
   if (codebook->version != example.codebook->version) {
     // Switched while the example streamed in: quantize it the way the index now is.
     QuantizedClip quantized = QuantizeFeatures(codebook->codebook, example.features);
-    return Search(quantized.histogram, std::move(quantized.runs), example.features, std::nullopt,
-                  params, codebook);
+    return Search(quantized.histogram, std::move(quantized.runs), std::move(normalised),
+                  std::nullopt, params, codebook);
   }
-  return Search(example.quantized.histogram, example.quantized.runs, example.features, std::nullopt,
-                params, codebook);
+  return Search(example.quantized.histogram, example.quantized.runs, std::move(normalised),
+                std::nullopt, params, codebook);
 }
 
 absl::StatusOr<SearchResult> MotionEngine::Search(
     const Histogram& query, std::vector<SymbolRun> query_runs,
-    const std::optional<FeatureMatrix>& query_features, std::optional<std::int64_t> exclude,
+    std::shared_ptr<const FeatureMatrix> query_features, std::optional<std::int64_t> exclude,
     const SearchParams& params, std::shared_ptr<const ActiveCodebook> codebook) {
   SearchResult result;
   result.codebook_version = codebook->version;
@@ -449,7 +480,7 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
   RetrievalItem query_item;
   query_item.histogram = query;
   if (params.rerank == Rerank::kDtwFeatures && query_features) {
-    query_item.features = codebook->codebook.Normalise(*query_features);
+    query_item.features = *query_features;
   }
   if (params.rerank == Rerank::kDtwSymbols) query_item.symbols = RunLengthDecode(query_runs);
 
@@ -461,13 +492,11 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
     RetrievalItem item;
     item.histogram = candidate.clip.histogram;
     if (params.rerank == Rerank::kDtwFeatures) {
-      auto features = store_->GetFeatures(id);
-      if (absl::IsNotFound(features.status())) continue;  // deleted meanwhile
-      if (!features.ok()) return features.status();
-      item.features = codebook->codebook.Normalise(*features);
+      if (!candidate.clip.features) continue;
+      item.features = *candidate.clip.features;
     } else {
       auto quantization = store_->GetQuantization(id, codebook->version);
-      if (absl::IsNotFound(quantization.status())) continue;
+      if (absl::IsNotFound(quantization.status())) continue;  // deleted meanwhile
       if (!quantization.ok()) return quantization.status();
       item.symbols = RunLengthDecode(quantization->runs);
     }
@@ -480,7 +509,7 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
     return it == items.end() ? nullptr : &it->second;
   };
   for (const Neighbor& neighbor :
-       RerankByDtw(query_item, neighbors, lookup, params.k, params.rerank, DtwOptions{})) {
+       RerankByDtw(query_item, neighbors, lookup, params.k, params.rerank, kRerankDtw)) {
     const IndexHit& candidate = *candidate_of.at(neighbor.id);
     result.hits.push_back({candidate.clip, neighbor.distance, candidate.distance});
   }

@@ -38,6 +38,7 @@
 #include "core/retrieval.h"
 #include "core/skeleton.h"
 #include "server/histogram_index.h"
+#include "server/internal/amc_encoding_thread.h"
 #include "storage/motion_store.h"
 
 namespace motionq::server {
@@ -69,7 +70,7 @@ struct ActiveCodebook {
 struct AssembledClip {
   std::shared_ptr<const ResolvedSkeleton> skeleton;
   std::shared_ptr<const ActiveCodebook> codebook;  // whose FeatureConfig made `features`
-  std::string amc_bytes;                           // empty unless kept for storage
+  storage::EncodedAmc amc;                         // empty unless started for storage
   double fps = 0;
   int frame_count = 0;
   FeatureMatrix features;
@@ -78,27 +79,28 @@ struct AssembledClip {
 
 class MotionEngine;
 
-// Receives one clip's AMC text in chunks. Not thread-safe; one per upload.
+// Receives one clip's AMC text in chunks and parses each as it arrives. For storage, the bytes
+// are also hashed and compressed as they arrive, on a second thread, and not kept. Not
+// thread-safe; one per upload.
 class ClipAssembler {
  public:
   // Feed the chunks, then Finish. Errors are sticky.
-  absl::Status Feed(std::string_view chunk);
+  absl::Status Feed(std::string chunk);
   absl::StatusOr<AssembledClip> Finish();
 
  private:
   friend class MotionEngine;
   ClipAssembler(std::shared_ptr<const ResolvedSkeleton> skeleton,
                 std::shared_ptr<const ActiveCodebook> codebook, std::string name, double fps,
-                std::size_t max_bytes, bool keep_bytes);
+                std::size_t max_bytes, std::unique_ptr<internal::AmcEncodingThread> encoding);
 
   std::shared_ptr<const ResolvedSkeleton> skeleton_;
   std::shared_ptr<const ActiveCodebook> codebook_;
   std::string name_;
   double fps_;
   std::size_t max_bytes_;
-  bool keep_bytes_;
   std::size_t bytes_ = 0;
-  std::string amc_bytes_;
+  std::unique_ptr<internal::AmcEncodingThread> encoding_;  // null unless for storage
   AmcReader reader_;
   absl::Status status_;
 };
@@ -198,7 +200,7 @@ class MotionEngine {
   // Parses without storing.
   absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> ParseSkeleton(std::string_view asf_text);
 
-  // `name` appears in error messages; fps <= 0 means 120. Keeps the bytes only when
+  // `name` appears in error messages; fps 0 means 120. Encodes the bytes for storage only when
   // `for_storage` (uploads), not for examples.
   absl::StatusOr<ClipAssembler> StartClip(std::shared_ptr<const ResolvedSkeleton> skeleton,
                                           std::string name, double fps, bool for_storage);
@@ -235,8 +237,9 @@ class MotionEngine {
   absl::Status ReloadIndexLocked();
   absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> Resolve(std::string_view asf_text,
                                                                   std::int64_t id);
+  // `query_features` are normalised under `codebook`; null when the query has none.
   absl::StatusOr<SearchResult> Search(const Histogram& query, std::vector<SymbolRun> query_runs,
-                                      const std::optional<FeatureMatrix>& query_features,
+                                      std::shared_ptr<const FeatureMatrix> query_features,
                                       std::optional<std::int64_t> exclude,
                                       const SearchParams& params,
                                       std::shared_ptr<const ActiveCodebook> codebook);

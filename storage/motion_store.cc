@@ -245,11 +245,10 @@ int MotionStore::LatestSchemaVersion() { return internal::LatestSchemaVersion();
 
 absl::StatusOr<std::unique_ptr<MotionStore>> MotionStore::Open(const std::string& path,
                                                                const StoreOptions& options) {
-  if (options.zstd_level < internal::kMinZstdLevel ||
-      options.zstd_level > internal::kMaxZstdLevel) {
+  if (options.zstd_level < kMinZstdLevel || options.zstd_level > kMaxZstdLevel) {
     return absl::InvalidArgumentError(absl::StrCat("StoreOptions.zstd_level ", options.zstd_level,
-                                                   " is not in ", internal::kMinZstdLevel, "..",
-                                                   internal::kMaxZstdLevel));
+                                                   " is not in ", kMinZstdLevel, "..",
+                                                   kMaxZstdLevel));
   }
   if (options.busy_timeout_ms < 0) {
     return absl::InvalidArgumentError("StoreOptions.busy_timeout_ms is negative");
@@ -342,13 +341,13 @@ absl::StatusOr<SkeletonRecord> MotionStore::GetSkeleton(std::int64_t id) {
 absl::StatusOr<MotionStore::PutResult> MotionStore::PutClip(const NewClip& clip) {
   MOTIONQ_RETURN_IF_ERROR(ValidateNewClip(clip));
   const ClipMetadata& m = clip.metadata;
-  // Hashing, compression and encoding happen before taking the writer lock.
-  std::string hash = internal::Sha256Hex(clip.amc_bytes);
-  std::string compressed;
-  if (impl_->options().retain_raw_amc) {
-    MOTIONQ_ASSIGN_OR_RETURN(compressed,
-                             internal::ZstdCompress(clip.amc_bytes, impl_->options().zstd_level));
+  const std::string& hash = clip.amc.content_hash;
+  const bool retain = impl_->options().retain_raw_amc;
+  if (retain && !clip.amc.compressed) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "clip \"", m.name, "\": the AMC was encoded without its bytes, but this store keeps them"));
   }
+  // Encoding happens before taking the writer lock.
   std::string features = internal::EncodeFeatures(clip.features);
 
   return impl_->Write([&](Connection& db) -> absl::StatusOr<PutResult> {
@@ -401,7 +400,7 @@ absl::StatusOr<MotionStore::PutResult> MotionStore::PutClip(const NewClip& clip)
                                 .BindInt64(9, clip.features.rows())
                                 .BindDouble(10, clip.window_seconds)
                                 .BindDouble(11, clip.stride_seconds)
-                                .BindInt64(12, impl_->options().retain_raw_amc ? 1 : 0)
+                                .BindInt64(12, retain ? 1 : 0)
                                 .Run());
     std::int64_t id = db.LastInsertRowId();
 
@@ -412,14 +411,14 @@ absl::StatusOr<MotionStore::PutResult> MotionStore::PutClip(const NewClip& clip)
       MOTIONQ_RETURN_IF_ERROR(tag->BindInt64(1, id).BindText(2, key).BindText(3, value).Run());
       tag->Reset();
     }
-    if (impl_->options().retain_raw_amc) {
+    if (retain) {
       MOTIONQ_ASSIGN_OR_RETURN(
           ScopedStatement raw,
           db.Prepare("INSERT INTO clip_raw_amc (clip_id, size, compressed, codec) "
                      "VALUES (?, ?, ?, ?)"));
       MOTIONQ_RETURN_IF_ERROR(raw->BindInt64(1, id)
-                                  .BindInt64(2, static_cast<std::int64_t>(clip.amc_bytes.size()))
-                                  .BindBlob(3, compressed)
+                                  .BindInt64(2, clip.amc.size)
+                                  .BindBlob(3, clip.amc.zstd)
                                   .BindText(4, internal::RawCodecName(internal::RawCodec::kZstd))
                                   .Run());
     }
@@ -442,6 +441,15 @@ absl::StatusOr<MotionStore::PutResult> MotionStore::PutClip(const NewClip& clip)
     MOTIONQ_RETURN_IF_ERROR(transaction.Commit());
     return PutResult{id, false};
   });
+}
+
+absl::StatusOr<RawAmcEncoder> MotionStore::NewAmcEncoder() const {
+  return RawAmcEncoder::Create(impl_->options().retain_raw_amc, impl_->options().zstd_level);
+}
+
+absl::StatusOr<EncodedAmc> MotionStore::EncodeAmc(std::string_view amc_bytes) const {
+  return storage::EncodeAmc(amc_bytes, impl_->options().retain_raw_amc,
+                            impl_->options().zstd_level);
 }
 
 absl::StatusOr<ClipRecord> MotionStore::GetClip(std::int64_t clip_id) {

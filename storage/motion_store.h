@@ -45,6 +45,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "core/symbol.h"
+#include "storage/raw_amc_encoder.h"
 
 namespace motionq::storage {
 
@@ -96,10 +97,12 @@ struct Quantization {
 
 struct NewClip {
   ClipMetadata metadata;
-  std::string_view amc_bytes;  // hashed for identity; stored unless retention is off
-  FeatureMatrix features;      // one row per window, at least one row
-  double window_seconds = 0;   // > 0
-  double stride_seconds = 0;   // > 0
+  // From NewAmcEncoder / EncodeAmc: the hash is the clip's identity; the compressed bytes are
+  // stored unless retention is off (then they may be absent).
+  EncodedAmc amc;
+  FeatureMatrix features;     // one row per window, at least one row
+  double window_seconds = 0;  // > 0
+  double stride_seconds = 0;  // > 0
   // Required (and must be under the active version) when a codebook is active; must be
   // absent when none is.
   std::optional<Quantization> quantization;
@@ -185,8 +188,14 @@ class MotionStore {
   absl::StatusOr<PutResult> PutSkeleton(const NewSkeleton& skeleton);
   absl::StatusOr<SkeletonRecord> GetSkeleton(std::int64_t id);
 
+  // An encoder for NewClip::amc under this store's retention and compression options, for bytes
+  // that arrive in chunks; EncodeAmc is the one-shot form.
+  absl::StatusOr<RawAmcEncoder> NewAmcEncoder() const;
+  absl::StatusOr<EncodedAmc> EncodeAmc(std::string_view amc_bytes) const;
+
   // Writes the clip and everything hanging off it in one transaction. Idempotent: the same
   // AMC bytes under the same skeleton and name return the existing clip unchanged.
+  // INVALID_ARGUMENT when the store retains raw AMC but `clip.amc` was encoded without it.
   absl::StatusOr<PutResult> PutClip(const NewClip& clip);
   absl::StatusOr<ClipRecord> GetClip(std::int64_t clip_id);
   absl::StatusOr<FeatureMatrix> GetFeatures(std::int64_t clip_id);

@@ -78,7 +78,7 @@ absl::StatusOr<AssembledClip> ReceiveClip(
       return absl::InvalidArgumentError(
           absl::StrCat("message ", message, ": expected amc_chunk after the metadata"));
     }
-    MOTIONQ_RETURN_IF_ERROR(assembler.Feed(request.amc_chunk()));
+    MOTIONQ_RETURN_IF_ERROR(assembler.Feed(std::move(*request.mutable_amc_chunk())));
   }
   MOTIONQ_RETURN_IF_ERROR(CallLiveness(context));
   return assembler.Finish();

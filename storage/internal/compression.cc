@@ -3,8 +3,6 @@
 #include <zlib.h>
 #include <zstd.h>
 
-#include <memory>
-
 #include "absl/strings/str_cat.h"
 
 namespace motionq::storage::internal {
@@ -63,26 +61,6 @@ absl::StatusOr<RawCodec> ParseRawCodec(std::string_view name) {
   }
   return absl::DataLossError(
       absl::StrCat("stored raw AMC has an unknown codec \"", std::string(name), "\""));
-}
-
-absl::StatusOr<std::string> ZstdCompress(std::string_view bytes, int level) {
-  if (level < kMinZstdLevel || level > kMaxZstdLevel) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("zstd level ", level, " is not in ", kMinZstdLevel, "..", kMaxZstdLevel));
-  }
-  // A frame checksum, so that a damaged row is DATA_LOSS rather than wrong text of the right size.
-  std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> context(ZSTD_createCCtx(), ZSTD_freeCCtx);
-  if (context == nullptr) return absl::ResourceExhaustedError("zstd: out of memory");
-  ZSTD_CCtx_setParameter(context.get(), ZSTD_c_compressionLevel, level);
-  ZSTD_CCtx_setParameter(context.get(), ZSTD_c_checksumFlag, 1);
-  std::string out(ZSTD_compressBound(bytes.size()), '\0');
-  const std::size_t size =
-      ZSTD_compress2(context.get(), out.data(), out.size(), bytes.data(), bytes.size());
-  if (ZSTD_isError(size)) {
-    return absl::InternalError(absl::StrCat("zstd compression failed: ", ZSTD_getErrorName(size)));
-  }
-  out.resize(size);
-  return out;
 }
 
 absl::StatusOr<std::string> Decompress(RawCodec codec, std::string_view compressed,

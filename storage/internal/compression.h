@@ -1,6 +1,6 @@
-// Compression of the raw AMC bytes MotionStore retains. New rows are zstd-compressed (on CMU AMC
-// text at level 1: 3.2x smaller, about 5x faster than zlib level 1); rows written before schema
-// version 3 are zlib streams and stay readable.
+// Decompression of the raw AMC bytes MotionStore retains. New rows are zstd frames (written by
+// storage/raw_amc_encoder.h; on CMU AMC text at level 1: 3.2x smaller, about 5x faster than zlib
+// level 1); rows written before schema version 3 are zlib streams and stay readable.
 #ifndef MOTIONQ_STORAGE_INTERNAL_COMPRESSION_H_
 #define MOTIONQ_STORAGE_INTERNAL_COMPRESSION_H_
 
@@ -18,12 +18,6 @@ enum class RawCodec { kZlib, kZstd };
 std::string_view RawCodecName(RawCodec codec);
 // DATA_LOSS for a name this binary does not know (a corrupt or foreign row).
 absl::StatusOr<RawCodec> ParseRawCodec(std::string_view name);
-
-inline constexpr int kMinZstdLevel = 1;
-inline constexpr int kMaxZstdLevel = 19;
-
-// A zstd frame of `bytes` at `level` (kMinZstdLevel..kMaxZstdLevel); INVALID_ARGUMENT otherwise.
-absl::StatusOr<std::string> ZstdCompress(std::string_view bytes, int level);
 
 // Expands `compressed`, which must give exactly `expected_size` bytes: DATA_LOSS if it does not
 // (damaged, truncated or trailing bytes). Never allocates more than `expected_size` bytes.

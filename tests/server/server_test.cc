@@ -453,6 +453,18 @@ TEST_F(ServerTest, TrainCodebookSwitchesEveryClipToTheNewVersion) {
   EXPECT_GT(stats.database_bytes(), 0u);
   EXPECT_EQ(stats.active_codebook().components_size(), 8);
 
+  // DTW re-ranking reads features normalised under the new codebook: the same as a restarted
+  // server, which normalises them afresh from the database, answers.
+  const v1::SearchResponse reranked = SearchById(ids.at("07_01.amc"));
+  server_.Stop();
+  server_.Start();
+  const v1::SearchResponse restarted = SearchById(ids.at("07_01.amc"));
+  ASSERT_EQ(restarted.hits_size(), reranked.hits_size());
+  for (int i = 0; i < reranked.hits_size(); ++i) {
+    EXPECT_EQ(restarted.hits(i).clip_id(), reranked.hits(i).clip_id());
+    EXPECT_EQ(restarted.hits(i).distance(), reranked.hits(i).distance());
+  }
+
   // A filter that matches nothing cannot train.
   grpc::ClientContext empty_context;
   request.mutable_filter()->set_label("no such label");

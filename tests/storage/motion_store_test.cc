@@ -119,6 +119,34 @@ TEST(MotionStoreTest, RawAmcIsCompressed) {
   EXPECT_LT(stats->file_size_bytes, static_cast<std::int64_t>(clip.amc.size()) * 3 / 4);
 }
 
+TEST(MotionStoreTest, StoresEncodersOutputAndRefusesAHashOnlyEncodingWhenRetaining) {
+  TempDir dir;
+  auto store = OpenOrDie(dir.File("motion.db"));
+  ASSERT_NE(store, nullptr);
+  TestClip clip = MakeTestClip("chunked", AddSkeleton(*store, "s"), 1);
+  auto encoder = store->NewAmcEncoder();
+  ASSERT_TRUE(encoder.ok());
+  for (std::size_t at = 0; at < clip.amc.size(); at += 1000) {
+    ASSERT_TRUE(encoder->Append(std::string_view(clip.amc).substr(at, 1000)).ok());
+  }
+  NewClip chunked = clip.ToNewClip();
+  auto encoded = encoder->Finish();
+  ASSERT_TRUE(encoded.ok());
+  chunked.amc = *std::move(encoded);
+  auto put = store->PutClip(chunked);
+  ASSERT_TRUE(put.ok()) << put.status();
+  auto raw = store->GetRawAmc(put->id);
+  ASSERT_TRUE(raw.ok()) << raw.status();
+  EXPECT_EQ(*raw, clip.amc);
+
+  NewClip hash_only = MakeTestClip("hash only", chunked.metadata.skeleton_id, 2).ToNewClip();
+  auto hashed = EncodeAmc("some AMC", /*compress=*/false);
+  ASSERT_TRUE(hashed.ok());
+  hash_only.amc = *std::move(hashed);
+  EXPECT_EQ(store->PutClip(hash_only).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(testing::CountRows(dir.File("motion.db"), "clips"), 1);
+}
+
 TEST(MotionStoreTest, RetentionOffKeepsHashButNotBytes) {
   TempDir dir;
   StoreOptions options;

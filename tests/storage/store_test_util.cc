@@ -27,7 +27,9 @@ TempDir::~TempDir() {
 NewClip TestClip::ToNewClip() const {
   NewClip clip;
   clip.metadata = metadata;
-  clip.amc_bytes = amc;
+  auto encoded = EncodeAmc(amc, /*compress=*/true);
+  EXPECT_TRUE(encoded.ok()) << encoded.status();
+  if (encoded.ok()) clip.amc = *std::move(encoded);
   clip.features = features;
   clip.window_seconds = window_seconds;
   clip.stride_seconds = stride_seconds;

@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include "gtest/gtest.h"
+#include "storage/raw_amc_encoder.h"
 
 namespace motionq::storage::internal {
 namespace {
@@ -25,14 +26,18 @@ std::string ZlibStream(std::string_view bytes) {
   return out;
 }
 
-TEST(CompressionTest, ZstdRoundTripsAndShrinksText) {
+// What schema version 3 stores: one zstd frame from the encoder.
+std::string ZstdFrame(std::string_view bytes, int level = kMinZstdLevel) {
+  auto encoded = EncodeAmc(bytes, /*compress=*/true, level);
+  EXPECT_TRUE(encoded.ok()) << encoded.status();
+  return encoded.ok() ? encoded->zstd : std::string();
+}
+
+TEST(CompressionTest, ZstdRoundTripsAtEveryLevel) {
   const std::string text = AmcLikeText();
   for (int level : {kMinZstdLevel, 3, kMaxZstdLevel}) {
-    auto compressed = ZstdCompress(text, level);
-    ASSERT_TRUE(compressed.ok());
-    EXPECT_LT(compressed->size(), text.size() / 4) << "level " << level;
-    auto restored = Decompress(RawCodec::kZstd, *compressed, text.size());
-    ASSERT_TRUE(restored.ok()) << restored.status();
+    auto restored = Decompress(RawCodec::kZstd, ZstdFrame(text, level), text.size());
+    ASSERT_TRUE(restored.ok()) << "level " << level << ": " << restored.status();
     EXPECT_EQ(*restored, text);
   }
 }
@@ -45,10 +50,8 @@ TEST(CompressionTest, ZlibRowsOfEarlierSchemasStayReadable) {
 }
 
 TEST(CompressionTest, EmptyInputRoundTrips) {
-  auto compressed = ZstdCompress("", 1);
-  ASSERT_TRUE(compressed.ok());
   for (auto [codec, bytes] :
-       {std::pair{RawCodec::kZstd, *compressed}, std::pair{RawCodec::kZlib, ZlibStream("")}}) {
+       {std::pair{RawCodec::kZstd, ZstdFrame("")}, std::pair{RawCodec::kZlib, ZlibStream("")}}) {
     auto restored = Decompress(codec, bytes, 0);
     ASSERT_TRUE(restored.ok()) << RawCodecName(codec) << ": " << restored.status();
     EXPECT_EQ(*restored, "");
@@ -57,10 +60,9 @@ TEST(CompressionTest, EmptyInputRoundTrips) {
 
 TEST(CompressionTest, DamagedMisSizedOrPaddedDataIsDataLoss) {
   const std::string text = "some AMC text some AMC text some AMC text";
-  auto zstd = ZstdCompress(text, 1);
-  ASSERT_TRUE(zstd.ok());
+  const std::string zstd = ZstdFrame(text);
   for (auto [codec, bytes] :
-       {std::pair{RawCodec::kZstd, *zstd}, std::pair{RawCodec::kZlib, ZlibStream(text)}}) {
+       {std::pair{RawCodec::kZstd, zstd}, std::pair{RawCodec::kZlib, ZlibStream(text)}}) {
     SCOPED_TRACE(RawCodecName(codec));
     EXPECT_EQ(Decompress(codec, bytes, 10).status().code(), absl::StatusCode::kDataLoss);
     EXPECT_EQ(Decompress(codec, bytes, 100).status().code(), absl::StatusCode::kDataLoss);
@@ -70,7 +72,7 @@ TEST(CompressionTest, DamagedMisSizedOrPaddedDataIsDataLoss) {
     damaged[damaged.size() / 2] ^= 0x5a;
     EXPECT_EQ(Decompress(codec, damaged, text.size()).status().code(), absl::StatusCode::kDataLoss);
   }
-  EXPECT_EQ(Decompress(RawCodec::kZstd, *zstd + "junk", text.size()).status().code(),
+  EXPECT_EQ(Decompress(RawCodec::kZstd, zstd + "junk", text.size()).status().code(),
             absl::StatusCode::kDataLoss);
 }
 
@@ -81,13 +83,6 @@ TEST(CompressionTest, CodecNamesRoundTripAndUnknownOnesAreDataLoss) {
     EXPECT_EQ(*parsed, codec);
   }
   EXPECT_EQ(ParseRawCodec("lzma").status().code(), absl::StatusCode::kDataLoss);
-}
-
-TEST(CompressionTest, ZstdLevelOutsideItsRangeIsInvalidArgument) {
-  EXPECT_EQ(ZstdCompress("x", kMinZstdLevel - 1).status().code(),
-            absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(ZstdCompress("x", kMaxZstdLevel + 1).status().code(),
-            absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace

@@ -1,0 +1,20 @@
+// Process-wide glibc malloc settings for the server.
+//
+// Why: one upload moves tens of megabytes through short-lived buffers (gRPC messages, the AMC
+// text, the parsed frames, the compressed copy). With glibc's defaults, blocks that large are
+// mmap'ed and unmapped again, or trimmed off the top of the heap, on every free, so each upload
+// pays fresh page faults and TLB shootdowns for all of them; on the 2-core VM here that was half
+// the server time of a 10,000-frame upload. Serving blocks below 32 MiB from the heap and keeping
+// up to 128 MiB of freed memory there lets the next upload reuse warm pages.
+//
+// Call once at start-up, before other threads exist. No effect with another C library.
+#ifndef MOTIONQ_SERVER_MALLOC_TUNING_H_
+#define MOTIONQ_SERVER_MALLOC_TUNING_H_
+
+namespace motionq::server {
+
+void TuneMallocForLargeUploads();
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_MALLOC_TUNING_H_
