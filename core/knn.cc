@@ -85,56 +85,62 @@ __attribute__((target_clones("avx2", "default"))) void Scan(HistogramMetric metr
   }
 }
 
-bool Before(float da, std::int64_t ia, float db, std::int64_t ib) {
-  return da < db || (da == db && ia < ib);
-}
+// The k best (distance, id) pairs of everything offered, by (distance, id).
+class NearestSelector {
+ public:
+  NearestSelector(int k, std::optional<std::int64_t> exclude)
+      : k_(static_cast<std::size_t>(k)), exclude_(exclude) {
+    best_.reserve(k_ + 1);
+  }
 
-// The k best of `distances` (one per id) by (distance, id).
-std::vector<Neighbor> SelectNearest(const float* distances, std::span<const std::int64_t> ids,
-                                    int k, HistogramMetric metric,
-                                    std::optional<std::int64_t> exclude) {
+  // `count` distances with their ids.
+  void Offer(const float* distances, const std::int64_t* ids, std::size_t count) {
+    // Whole blocks are skipped on one (vectorised) minimum: once the buffer is full, nearly
+    // every block lies entirely above the current k-th distance.
+    std::size_t i = 0;
+    for (; i + kLanes <= count; i += kLanes) {
+      float block_min = distances[i];
+      for (int l = 1; l < kLanes; ++l) block_min = std::min(block_min, distances[i + l]);
+      if (block_min > worst_) continue;
+      for (int l = 0; l < kLanes; ++l) Consider(distances[i + l], ids[i + l]);
+    }
+    for (; i < count; ++i) Consider(distances[i], ids[i]);
+  }
+
+  std::vector<Neighbor> Take(HistogramMetric metric) {
+    std::vector<Neighbor> result;
+    result.reserve(best_.size());
+    for (const Entry& e : best_) {
+      const double d = metric == HistogramMetric::kL2 ? std::sqrt(static_cast<double>(e.distance))
+                                                      : static_cast<double>(e.distance);
+      result.push_back({e.id, d});
+    }
+    return result;
+  }
+
+ private:
   struct Entry {
     float distance;
     std::int64_t id;
   };
-  std::vector<Entry> best;
-  best.reserve(std::min<std::size_t>(ids.size(), static_cast<std::size_t>(k)) + 1);
-  float worst = std::numeric_limits<float>::infinity();  // k-th best distance once full
-  auto consider = [&](std::size_t i) {
-    const float d = distances[i];
-    const std::int64_t id = ids[i];
-    if (best.size() == static_cast<std::size_t>(k) &&
-        !Before(d, id, best.back().distance, best.back().id)) {
-      return;
-    }
-    if (exclude.has_value() && id == *exclude) return;
-    auto at = std::upper_bound(
-        best.begin(), best.end(), Entry{d, id},
-        [](const Entry& a, const Entry& b) { return Before(a.distance, a.id, b.distance, b.id); });
-    best.insert(at, Entry{d, id});
-    if (best.size() > static_cast<std::size_t>(k)) best.pop_back();
-    if (best.size() == static_cast<std::size_t>(k)) worst = best.back().distance;
-  };
-  // Whole blocks are skipped on one (vectorised) minimum: once the buffer is full, nearly every
-  // block lies entirely above the current k-th distance.
-  const std::size_t count = ids.size();
-  std::size_t i = 0;
-  for (; i + kLanes <= count; i += kLanes) {
-    float block_min = distances[i];
-    for (int l = 1; l < kLanes; ++l) block_min = std::min(block_min, distances[i + l]);
-    if (block_min > worst) continue;
-    for (int l = 0; l < kLanes; ++l) consider(i + l);
+  static bool Before(const Entry& a, const Entry& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);
   }
-  for (; i < count; ++i) consider(i);
-  std::vector<Neighbor> result;
-  result.reserve(best.size());
-  for (const Entry& e : best) {
-    const double d = metric == HistogramMetric::kL2 ? std::sqrt(static_cast<double>(e.distance))
-                                                    : static_cast<double>(e.distance);
-    result.push_back({e.id, d});
+
+  void Consider(float distance, std::int64_t id) {
+    const Entry entry{distance, id};
+    if (best_.size() == k_ && !Before(entry, best_.back())) return;
+    if (exclude_.has_value() && id == *exclude_) return;
+    best_.insert(std::upper_bound(best_.begin(), best_.end(), entry, Before), entry);
+    if (best_.size() > k_) best_.pop_back();
+    if (best_.size() == k_) worst_ = best_.back().distance;
   }
-  return result;
-}
+
+  const std::size_t k_;
+  const std::optional<std::int64_t> exclude_;
+  std::vector<Entry> best_;
+  float worst_ = std::numeric_limits<float>::infinity();  // k-th best distance once full
+};
 
 void ToFloat(const Histogram& histogram, float* out) {
   for (int b = 0; b < kBins; ++b) out[b] = static_cast<float>(histogram[b]);
@@ -151,20 +157,19 @@ std::vector<Neighbor> NearestHistograms(std::span<const float> histograms,
   float q[kBins];
   ToFloat(query, q);
   // Row-major input is transposed block by block into the bin-major layout the kernel reads.
-  const std::size_t blocks = (count + kLanes - 1) / kLanes;
-  thread_local std::vector<float> distances;
-  distances.resize(blocks * kLanes);
+  NearestSelector selector(k, exclude);
   float block[kLanes * kBins];
-  for (std::size_t i = 0; i < blocks; ++i) {
+  float distances[kLanes];
+  for (std::size_t first = 0; first < count; first += kLanes) {
     std::fill(std::begin(block), std::end(block), 0.0f);
-    const std::size_t rows = std::min<std::size_t>(kLanes, count - i * kLanes);
+    const std::size_t rows = std::min<std::size_t>(kLanes, count - first);
     for (std::size_t r = 0; r < rows; ++r) {
-      for (int b = 0; b < kBins; ++b)
-        block[b * kLanes + r] = histograms[(i * kLanes + r) * kBins + b];
+      for (int b = 0; b < kBins; ++b) block[b * kLanes + r] = histograms[(first + r) * kBins + b];
     }
-    Scan(metric, block, 1, q, distances.data() + i * kLanes);
+    Scan(metric, block, 1, q, distances);
+    selector.Offer(distances, ids.data() + first, rows);
   }
-  return SelectNearest(distances.data(), ids, k, metric, exclude);
+  return selector.Take(metric);
 }
 
 float* HistogramIndex::Slot(std::size_t row) {
@@ -207,13 +212,21 @@ std::vector<Neighbor> HistogramIndex::Search(const Histogram& query, int k, Hist
   if (k <= 0 || ids_.empty()) return {};
   float q[kBins];
   ToFloat(query, q);
+  // A stretch of blocks at a time, so that its distances stay in the L1 cache between the scan
+  // and the selection.
+  constexpr std::size_t kStretchBlocks = 64;
+  NearestSelector selector(k, exclude);
+  float distances[kStretchBlocks * kBlockRows];
   const std::size_t blocks = blocks_.size() / (kBlockRows * kBins);
-  thread_local std::vector<float> distances;
-  distances.resize(blocks * kBlockRows);
-  // Padding lanes of the last block are scanned but never selected: SelectNearest reads only
-  // the first ids_.size() distances.
-  Scan(metric, blocks_.data(), blocks, q, distances.data());
-  return SelectNearest(distances.data(), ids_, k, metric, exclude);
+  for (std::size_t first = 0; first < blocks; first += kStretchBlocks) {
+    const std::size_t stretch = std::min(kStretchBlocks, blocks - first);
+    Scan(metric, blocks_.data() + first * kBlockRows * kBins, stretch, q, distances);
+    // Padding lanes of the last block are scanned but never offered.
+    const std::size_t first_row = first * kBlockRows;
+    selector.Offer(distances, ids_.data() + first_row,
+                   std::min(stretch * kBlockRows, ids_.size() - first_row));
+  }
+  return selector.Take(metric);
 }
 
 }  // namespace motionq
