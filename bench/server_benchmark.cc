@@ -10,6 +10,7 @@
 // and quantizations under the real default codebook), then the server's index is reloaded.
 //
 // Measured:
+//   engine      MotionEngine::SearchById called in-process (no gRPC): p50 / p99, both modes.
 //   latency     one client thread, sequential calls: p50 / p99 of echo, SearchById with
 //               histogram ranking only (RERANK_NONE) and SearchById with the default DTW
 //               re-ranking of the histogram candidates; random query ids.
@@ -284,7 +285,25 @@ int Run(const Flags& flags) {
       {"SearchById, default (DTW re-rank of 32 candidates)", search(v1::RERANK_UNSPECIFIED)},
   };
 
+  // The same searches straight on the engine: what the server adds to gRPC's own cost.
+  const auto engine_search = [&](Rerank rerank) -> Call {
+    return [&, rerank](std::mt19937& random) {
+      SearchParams params;
+      params.rerank = rerank;
+      auto result = (*server)->engine().SearchById(
+          std::uniform_int_distribution<std::int64_t>(1, clip_count)(random), params);
+      return result.ok() && result->hits.size() == 10;
+    };
+  };
   std::printf("\n%d clips indexed; top_k 10, chi-square\n", static_cast<int>(clip_count));
+  std::printf("%-52s %9s %9s\n", "in-process MotionEngine::SearchById (no gRPC)", "p50 us",
+              "p99 us");
+  for (const auto& [name, rerank] : {std::pair{"histogram only", Rerank::kNone},
+                                     std::pair{"default (DTW re-rank)", Rerank::kDtwFeatures}}) {
+    const Latency latency = MeasureLatency(engine_search(rerank), flags.latency_calls);
+    std::printf("  %-50s %9.0f %9.0f\n", name, latency.p50_us, latency.p99_us);
+  }
+  std::printf("\nover gRPC, loopback\n");
   std::printf("%-52s %9s %9s %12s %12s\n", "call", "p50 us", "p99 us", "4 thr /s", "8 thr /s");
   for (const auto& [name, call] : calls) {
     const Latency latency = MeasureLatency(call, flags.latency_calls);

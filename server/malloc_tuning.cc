@@ -1,5 +1,8 @@
 #include "server/malloc_tuning.h"
 
+#include <algorithm>
+#include <thread>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -11,6 +14,9 @@ void TuneMallocForLargeUploads() {
   // 32 MiB is the largest mmap threshold glibc accepts on 64-bit.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
+  // Each arena keeps its own freed memory, and gRPC runs calls on a pool of threads: with the
+  // default of 8 arenas per core an upload usually lands on a cold one. One per core suffices.
+  mallopt(M_ARENA_MAX, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 #endif
 }
 

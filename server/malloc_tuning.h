@@ -4,8 +4,9 @@
 // text, the parsed frames, the compressed copy). With glibc's defaults, blocks that large are
 // mmap'ed and unmapped again, or trimmed off the top of the heap, on every free, so each upload
 // pays fresh page faults and TLB shootdowns for all of them; on the 2-core VM here that was half
-// the server time of a 10,000-frame upload. Serving blocks below 32 MiB from the heap and keeping
-// up to 128 MiB of freed memory there lets the next upload reuse warm pages.
+// the server time of a 10,000-frame upload. Serving blocks below 32 MiB from the heap, keeping
+// up to 128 MiB of freed memory there and one arena per core lets the next upload reuse warm
+// pages.
 //
 // Call once at start-up, before other threads exist. No effect with another C library.
 #ifndef MOTIONQ_SERVER_MALLOC_TUNING_H_

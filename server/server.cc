@@ -48,6 +48,11 @@ absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const Server
   builder.AddListeningPort(options.listen, server->security_->credentials(), &server->port_);
   server->services_->RegisterWith(builder);
   builder.SetMaxReceiveMessageSize(kMaxMessageBytes);
+  // gRPC's sync server ends a thread that finds more than MAX_POLLERS others idle (default 2)
+  // and starts new ones when calls overlap; on this kind of VM thread start-up (stack faults,
+  // TLB shootdowns on exit) then costs more than a search. Idle threads are cheap: keep some.
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 2);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 16);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
   interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
   builder.experimental().SetInterceptorCreators(std::move(interceptors));
