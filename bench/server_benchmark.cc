@@ -142,9 +142,12 @@ void Populate(MotionEngine& engine, int clips, const std::string& asf) {
         storage::Quantization{codebook->version, quantized.runs, quantized.histogram};
     Check(engine.store().PutClip(clip).status(), "PutClip");
   }
+  const auto stored = Clock::now();
+  // What a server start on this database does: histograms, metadata and normalised features.
   Check(engine.ReloadIndex(), "ReloadIndex");
-  std::printf("set-up: %d synthetic clips stored and indexed in %.1f s\n", clips,
-              std::chrono::duration<double>(Clock::now() - start).count());
+  std::printf("set-up: %d synthetic clips stored in %.1f s; index loaded in %.0f ms\n", clips,
+              std::chrono::duration<double>(stored - start).count(),
+              std::chrono::duration<double, std::milli>(Clock::now() - stored).count());
 }
 
 using Call = std::function<bool(std::mt19937&)>;
