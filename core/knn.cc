@@ -38,6 +38,24 @@ using LaneBits = std::int32_t __attribute__((vector_size(kLanes * sizeof(float))
 template <HistogramMetric kMetric>
 [[gnu::always_inline]] inline Lanes BlockDistances(const float* block, const float* query) {
   Lanes total = {};
+  if constexpr (kMetric == HistogramMetric::kChiSquare) {
+    // Two bins per division, a/b + c/d = (ad + cb) / bd: the divisions bound the scan. Sums are
+    // floored at 1e-18 (a bin is 0 or at least 1/windows), so that a + b == 0 (then the
+    // difference is 0 too) divides nothing by zero and products of two sums stay normal.
+    const Lanes floor = Lanes{} + 1e-18f;
+    for (int b = 0; b < kBins; b += 2) {
+      Lanes x0, x1;
+      std::memcpy(&x0, block + b * kLanes, sizeof x0);
+      std::memcpy(&x1, block + (b + 1) * kLanes, sizeof x1);
+      const Lanes q0 = Lanes{} + query[b], q1 = Lanes{} + query[b + 1];
+      const Lanes d0 = x0 - q0, d1 = x1 - q1;
+      Lanes s0 = x0 + q0, s1 = x1 + q1;
+      s0 = Select(s0 > floor, s0, floor);
+      s1 = Select(s1 > floor, s1, floor);
+      total += (d0 * d0 * s1 + d1 * d1 * s0) / (s0 * s1);
+    }
+    return total;
+  }
   for (int b = 0; b < kBins; ++b) {
     Lanes x;
     std::memcpy(&x, block + b * kLanes, sizeof x);
@@ -47,11 +65,6 @@ template <HistogramMetric kMetric>
       total += Abs(diff);
     } else if constexpr (kMetric == HistogramMetric::kL2) {
       total += diff * diff;
-    } else if constexpr (kMetric == HistogramMetric::kChiSquare) {
-      // a + b == 0 implies diff == 0, so the floor only avoids 0 / 0.
-      const Lanes floor = Lanes{} + std::numeric_limits<float>::min();
-      const Lanes sum = x + q;
-      total += diff * diff / Select(sum > floor, sum, floor);
     } else {
       total += Select(x < q, x, q);
     }
@@ -95,8 +108,9 @@ class NearestSelector {
 
   // `count` distances with their ids.
   void Offer(const float* distances, const std::int64_t* ids, std::size_t count) {
-    // Whole blocks are skipped on one (vectorised) minimum: once the buffer is full, nearly
-    // every block lies entirely above the current k-th distance.
+    // Whole blocks are skipped on one minimum: once the buffer is full, nearly every block lies
+    // entirely above the current k-th distance. Within a block, a lane tied with the k-th
+    // distance enters only by a smaller id; coarse histograms tie often, so that test is inline.
     std::size_t i = 0;
     for (; i + kLanes <= count; i += kLanes) {
       float block_min = distances[i];
@@ -127,19 +141,28 @@ class NearestSelector {
     return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);
   }
 
-  void Consider(float distance, std::int64_t id) {
-    const Entry entry{distance, id};
-    if (best_.size() == k_ && !Before(entry, best_.back())) return;
+  [[gnu::always_inline]] void Consider(float distance, std::int64_t id) {
+    if (distance > worst_ || (distance == worst_ && id > worst_id_)) return;
+    Insert(distance, id);
+  }
+
+  void Insert(float distance, std::int64_t id) {
     if (exclude_.has_value() && id == *exclude_) return;
+    const Entry entry{distance, id};
     best_.insert(std::upper_bound(best_.begin(), best_.end(), entry, Before), entry);
     if (best_.size() > k_) best_.pop_back();
-    if (best_.size() == k_) worst_ = best_.back().distance;
+    if (best_.size() == k_) {
+      worst_ = best_.back().distance;
+      worst_id_ = best_.back().id;
+    }
   }
 
   const std::size_t k_;
   const std::optional<std::int64_t> exclude_;
   std::vector<Entry> best_;
-  float worst_ = std::numeric_limits<float>::infinity();  // k-th best distance once full
+  // The k-th best once full; until then everything enters.
+  float worst_ = std::numeric_limits<float>::infinity();
+  std::int64_t worst_id_ = std::numeric_limits<std::int64_t>::max();
 };
 
 void ToFloat(const Histogram& histogram, float* out) {
