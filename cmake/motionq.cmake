@@ -12,6 +12,16 @@ if(MOTIONQ_SANITIZE)
   add_link_options(-fsanitize=${MOTIONQ_SANITIZE})
 endif()
 
+# Test code (GoogleTest macros around calls into the libraries) costs far more to optimise under
+# the sanitizers than to run: a sanitized build compiles it at -O0 (placed after the build type's
+# -O1, so it wins), which about halves a test file's compile time; the suite still runs in about
+# a minute. The code under test keeps the build type's level.
+function(_motionq_test_code target)
+  if(MOTIONQ_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
+
 # motionq_library(NAME SRCS ... DEPS ...): a static library motionq_NAME, alias motionq::NAME.
 function(motionq_library name)
   cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
@@ -20,6 +30,9 @@ function(motionq_library name)
   target_include_directories(motionq_${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_compile_options(motionq_${name} PRIVATE ${MOTIONQ_WARNINGS})
   target_link_libraries(motionq_${name} PUBLIC ${ARG_DEPS})
+  if(CMAKE_CURRENT_SOURCE_DIR MATCHES "^${PROJECT_SOURCE_DIR}/tests(/|$)")
+    _motionq_test_code(motionq_${name})
+  endif()
 endfunction()
 
 # motionq_binary(NAME SRCS ... DEPS ...): an executable in build/bin.
@@ -41,6 +54,7 @@ function(motionq_test name)
     MOTIONQ_SHARED_DATA_DIR="${MOTIONQ_SHARED_DATA_DIR}"
     MOTIONQ_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
     MOTIONQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  _motionq_test_code(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 

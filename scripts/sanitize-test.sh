@@ -11,10 +11,12 @@ build_dir="${BUILD_DIR:-build-asan}"
 jobs="${JOBS:-$(nproc)}"
 start=$(date +%s)
 
-# -O1: fast enough to run, still readable stacks. Benchmarks are not run by ctest, so not built.
+# -O1: fast enough to run, still readable stacks (test code itself gets -O0: cmake/motionq.cmake).
+# -g1: line tables only, all a sanitizer report needs; full -g (variable locations) made the
+# compiles 15-40% slower. Benchmarks are not run by ctest, so not built.
 cmake -S . -B "$build_dir" -G Ninja \
   -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DMOTIONQ_SANITIZE=address,undefined \
   -DMOTIONQ_BUILD_TESTS=ON \
   -DMOTIONQ_BUILD_BENCHMARKS=OFF
