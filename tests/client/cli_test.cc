@@ -337,7 +337,7 @@ TEST_F(CliMutationTest, UploadOfABadClipIsRejectedWithTheServersReason) {
 
 TEST(CliLimitTest, UploadOverTheServersLimitIsResourceExhausted) {
   TempDir dir;
-  ServerProcess server(dir.path() / "motionq.db", 0, {"--max-upload-bytes", "10000"});
+  ServerProcess server(dir.path() / "motionq.db", {"--max-upload-bytes", "10000"});
   ASSERT_FALSE(server.address().empty());
   const CliResult result = RunCli({"upload", "--asf", TestDataPath("07.asf"), "--amc",
                                    TestDataPath("07_01.amc"), "--server", server.address()});

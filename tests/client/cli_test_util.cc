@@ -6,15 +6,12 @@
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
-#include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace motionq::client::testing {
@@ -38,67 +35,6 @@ TempDir::TempDir() {
 TempDir::~TempDir() {
   std::error_code ignored;
   std::filesystem::remove_all(path_, ignored);
-}
-
-ServerProcess::ServerProcess(const std::filesystem::path& db_path, int port,
-                             const std::vector<std::string>& extra_args) {
-  int fds[2];
-  if (pipe(fds) != 0) {
-    ADD_FAILURE() << "pipe failed";
-    return;
-  }
-  std::vector<std::string> argv = {std::string(MOTIONQ_BIN_DIR) + "/motionq-server",
-                                   "--listen",
-                                   "127.0.0.1:" + std::to_string(port),
-                                   "--db",
-                                   db_path.string(),
-                                   "--log-level",
-                                   "info"};
-  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
-  pid_ = fork();
-  if (pid_ == 0) {
-    dup2(fds[1], STDERR_FILENO);
-    dup2(fds[1], STDOUT_FILENO);
-    close(fds[0]);
-    close(fds[1]);
-    std::vector<char*> c_argv = CStrings(argv);
-    execv(c_argv[0], c_argv.data());
-    _exit(127);
-  }
-  close(fds[1]);
-  log_fd_ = fds[0];
-  const std::regex listening("listening on (127\\.0\\.0\\.1:[0-9]+)");
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (std::chrono::steady_clock::now() < end) {
-    std::smatch match;
-    if (std::regex_search(log_, match, listening)) {
-      address_ = match[1];
-      return;
-    }
-    if (!ReadLog(100) && waitpid(pid_, nullptr, WNOHANG) == pid_) {
-      pid_ = -1;
-      break;
-    }
-  }
-  ADD_FAILURE() << "motionq-server did not report its address; log:\n" << log_;
-}
-
-ServerProcess::~ServerProcess() {
-  if (pid_ > 0) {
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-  }
-  if (log_fd_ >= 0) close(log_fd_);
-}
-
-bool ServerProcess::ReadLog(int timeout_ms) {
-  pollfd fd{log_fd_, POLLIN, 0};
-  if (poll(&fd, 1, timeout_ms) <= 0) return false;
-  char buffer[4096];
-  const ssize_t n = read(log_fd_, buffer, sizeof buffer);
-  if (n <= 0) return false;
-  log_.append(buffer, static_cast<std::size_t>(n));
-  return true;
 }
 
 CliResult RunCli(const std::vector<std::string>& args,

@@ -1,17 +1,18 @@
-// Helpers for the client tests: a real motionq-server child process on a loopback port with a
-// fresh database, running the real `motionq` binary, and parsing its JSON output.
+// Helpers for the client tests: running the real `motionq` binary against a real motionq-server
+// child process (tests/server/server_process.h) and parsing its JSON output.
 //
 // Failures are reported as GoogleTest failures; nothing throws. Not thread-safe.
 #ifndef MOTIONQ_TESTS_CLIENT_CLI_TEST_UTIL_H_
 #define MOTIONQ_TESTS_CLIENT_CLI_TEST_UTIL_H_
 
 #include <google/protobuf/struct.pb.h>
-#include <sys/types.h>
 
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "tests/server/server_process.h"
 
 namespace motionq::client::testing {
 
@@ -28,28 +29,8 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// motionq-server (MOTIONQ_BIN_DIR) on 127.0.0.1:`port` (0: any free port) with the database
-// `db_path` and `extra_args`; the constructor returns once the server logged its address (or
-// failed: then address() is empty and a test failure is recorded). SIGKILLed on destruction.
-class ServerProcess {
- public:
-  explicit ServerProcess(const std::filesystem::path& db_path, int port = 0,
-                         const std::vector<std::string>& extra_args = {});
-  ~ServerProcess();
-  ServerProcess(const ServerProcess&) = delete;
-  ServerProcess& operator=(const ServerProcess&) = delete;
-
-  const std::string& address() const { return address_; }
-  const std::string& log() const { return log_; }
-
- private:
-  bool ReadLog(int timeout_ms);
-
-  pid_t pid_ = -1;
-  int log_fd_ = -1;
-  std::string address_;
-  std::string log_;
-};
+// The real motionq-server as a child process (shared with the server tests).
+using ::motionq::server::testing::ServerProcess;
 
 struct CliResult {
   int exit_code = -1;

@@ -18,7 +18,8 @@ namespace motionq::client::testing {
 namespace {
 
 Client MakeClient(const std::string& address, ClientOptions options = {}) {
-  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = CreateChannel({.target = address});
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+      CreateChannel({.target = address, .security = {}});
   EXPECT_TRUE(channel.ok()) << channel.status();
   return Client(*channel, options);
 }
@@ -86,7 +87,8 @@ TEST(MotionqClientTest, RetriesWhileTheServerIsUnavailableUntilItComesUp) {
   std::unique_ptr<ServerProcess> server;
   std::thread starter([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(700));
-    server = std::make_unique<ServerProcess>(dir.path() / "motionq.db", port);
+    server = std::make_unique<ServerProcess>(dir.path() / "motionq.db",
+                                             std::vector<std::string>{"--listen", address});
   });
   Client client = MakeClient(address, {.deadline = absl::Seconds(20),
                                        .max_attempts = 100,

@@ -22,7 +22,9 @@ ServerProcess::ServerProcess(const std::string& db_path, const std::vector<std::
                                    "--db",
                                    db_path,
                                    "--codebook",
-                                   DefaultCodebookPath()};
+                                   DefaultCodebookPath(),
+                                   "--log-level",
+                                   "info"};
   args.insert(args.end(), flags.begin(), flags.end());
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
@@ -33,13 +35,14 @@ ServerProcess::ServerProcess(const std::string& db_path, const std::vector<std::
   pid_ = fork();
   if (pid_ == 0) {
     dup2(pipe_fds[1], STDERR_FILENO);
+    dup2(pipe_fds[1], STDOUT_FILENO);
     close(pipe_fds[0]);
     close(pipe_fds[1]);
     execv(argv[0], argv.data());
     _exit(127);
   }
   close(pipe_fds[1]);
-  stderr_fd_ = pipe_fds[0];
+  log_fd_ = pipe_fds[0];
   if (!expect_listening) return;
 
   const std::regex listening("listening on (127\\.0\\.0\\.1:[0-9]+)");
@@ -63,7 +66,7 @@ ServerProcess::~ServerProcess() {
     kill(pid_, SIGKILL);
     waitpid(pid_, nullptr, 0);
   }
-  if (stderr_fd_ >= 0) close(stderr_fd_);
+  if (log_fd_ >= 0) close(log_fd_);
 }
 
 const std::string& ServerProcess::log() {
@@ -85,7 +88,7 @@ int ServerProcess::WaitForExit(std::chrono::milliseconds timeout) {
       log();
       return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     }
-    ReadSome(20);  // keep the pipe drained so the server never blocks on stderr
+    ReadSome(20);  // keep the pipe drained so the server never blocks on its log
   }
   return -1;
 }
@@ -105,11 +108,11 @@ long ServerProcess::ResidentKib() const {
 }
 
 bool ServerProcess::ReadSome(int timeout_ms) {
-  if (stderr_fd_ < 0) return false;
-  pollfd fd{stderr_fd_, POLLIN, 0};
+  if (log_fd_ < 0) return false;
+  pollfd fd{log_fd_, POLLIN, 0};
   if (poll(&fd, 1, timeout_ms) <= 0) return false;
   char buffer[4096];
-  const ssize_t n = read(stderr_fd_, buffer, sizeof buffer);
+  const ssize_t n = read(log_fd_, buffer, sizeof buffer);
   if (n <= 0) return false;
   log_.append(buffer, static_cast<std::size_t>(n));
   return true;

@@ -1,6 +1,8 @@
-// A motionq-server child process for tests that need the real binary: started with the given
-// flags on 127.0.0.1:0, its stderr collected until it reports "listening on HOST:PORT".
-// Destruction kills it (SIGKILL) if it is still running. Not thread-safe.
+// A motionq-server child process for the tests that need the real binary (server and client
+// tests alike): started on 127.0.0.1:0 with the given database, the default codebook, log level
+// info and the given flags; its stdout and stderr are collected until it reports
+// "listening on HOST:PORT". Failures are GoogleTest failures. Destruction kills it (SIGKILL) if
+// it is still running. Not thread-safe.
 #ifndef MOTIONQ_TESTS_SERVER_SERVER_PROCESS_H_
 #define MOTIONQ_TESTS_SERVER_SERVER_PROCESS_H_
 
@@ -14,9 +16,10 @@ namespace motionq::server::testing {
 
 class ServerProcess {
  public:
-  // `flags` come after "--listen 127.0.0.1:0 --db DB_PATH --codebook <the default codebook>"
-  // (a later flag wins). With `expect_listening` false the constructor does not wait for the
-  // server to listen (for servers expected to refuse to start).
+  // `flags` come after "--listen 127.0.0.1:0 --db DB_PATH --codebook <the default codebook>
+  // --log-level info" (a later flag wins, e.g. "--listen 127.0.0.1:PORT" for a fixed port). With
+  // `expect_listening` false the constructor does not wait for the server to listen (for servers
+  // expected to refuse to start).
   ServerProcess(const std::string& db_path, const std::vector<std::string>& flags = {},
                 bool expect_listening = true);
   ~ServerProcess();
@@ -26,7 +29,7 @@ class ServerProcess {
   // Empty when the server did not come up (the test has failed then).
   const std::string& address() const { return address_; }
   pid_t pid() const { return pid_; }
-  // Everything the server wrote to stderr so far.
+  // Everything the server wrote to stdout and stderr so far.
   const std::string& log();
 
   void Signal(int signal_number);
@@ -39,7 +42,7 @@ class ServerProcess {
   bool ReadSome(int timeout_ms);
 
   pid_t pid_ = -1;
-  int stderr_fd_ = -1;
+  int log_fd_ = -1;
   std::string address_;
   std::string log_;
 };
