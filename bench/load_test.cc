@@ -13,10 +13,8 @@
 // is expected to answer RESOURCE_EXHAUSTED), 2 for bad flags, 1 when setup (registering the
 // skeleton) fails.
 #include <absl/status/status.h>
+#include <grpcpp/channel.h>
 #include <grpcpp/client_context.h>
-#include <grpcpp/create_channel.h>
-#include <grpcpp/security/credentials.h>
-#include <grpcpp/support/channel_arguments.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,6 +33,8 @@
 #include <thread>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "client/channel.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
@@ -298,7 +298,6 @@ class LoadRun {
   void Prepare(grpc::ClientContext* context) const {
     context->set_deadline(std::chrono::system_clock::now() +
                           std::chrono::milliseconds(flags_.deadline_ms));
-    if (!flags_.token.empty()) context->AddMetadata("authorization", "Bearer " + flags_.token);
   }
 
   Kind KindOf(int request) const {
@@ -454,22 +453,17 @@ int main(int argc, char** argv) {
     clips.push_back(std::move(clip));
   }
 
-  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
-  if (!flags.ca_file.empty()) {
-    grpc::SslCredentialsOptions tls;
-    if (!ReadFile(flags.ca_file, &tls.pem_root_certs) ||
-        (!flags.cert_file.empty() && !ReadFile(flags.cert_file, &tls.pem_cert_chain)) ||
-        (!flags.key_file.empty() && !ReadFile(flags.key_file, &tls.pem_private_key))) {
-      std::fprintf(stderr, "motionq-load: cannot read the TLS files\n");
-      return 2;
-    }
-    credentials = grpc::SslCredentials(tls);
+  motionq::client::ChannelOptions channel_options;
+  channel_options.target = flags.server;
+  channel_options.security = {flags.token, flags.ca_file, flags.cert_file, flags.key_file};
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+      motionq::client::CreateChannel(channel_options);
+  if (!channel.ok()) {
+    std::fprintf(stderr, "motionq-load: %s\n", channel.status().ToString().c_str());
+    return 2;
   }
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(64 << 20);
-  auto channel = grpc::CreateCustomChannel(flags.server, credentials, args);
 
-  LoadRun run(flags, channel, std::move(clips));
+  LoadRun run(flags, *std::move(channel), std::move(clips));
   std::string error;
   if (!run.Setup(&error)) {
     std::fprintf(stderr, "motionq-load: %s\n", error.c_str());
