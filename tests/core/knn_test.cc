@@ -39,6 +39,31 @@ std::vector<Neighbor> BruteForce(const std::vector<std::pair<std::int64_t, Histo
   return all;
 }
 
+TEST(KnnTest, ManyEqualHistogramsAreRankedBySmallerIdWhateverTheOrderOfStorage) {
+  std::mt19937_64 rng(23);
+  const Histogram shapes[3] = {RandomHistogram(rng), RandomHistogram(rng), RandomHistogram(rng)};
+  HistogramIndex index;
+  std::vector<std::pair<std::int64_t, Histogram>> items;
+  std::vector<std::int64_t> ids(3000);
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i) * 7 + 1;
+  std::shuffle(ids.begin(), ids.end(), rng);  // rows no longer follow id order
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    items.push_back({ids[i], shapes[i % 3]});
+    ASSERT_TRUE(index.Add(ids[i], items.back().second).ok());
+  }
+  for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
+                                 HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
+    for (const Histogram& query : shapes) {
+      const std::vector<Neighbor> got = index.Search(query, 25, metric);
+      const std::vector<Neighbor> want = BruteForce(items, query, 25, metric);
+      ASSERT_EQ(got.size(), want.size());
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].id, want[i].id) << HistogramMetricName(metric) << " rank " << i;
+      }
+    }
+  }
+}
+
 TEST(KnnTest, EqualsBruteForceForEveryMetric) {
   std::mt19937_64 rng(17);
   HistogramIndex index;
