@@ -54,24 +54,30 @@ double ReferenceFeature(const Motion& motion, const std::vector<int>& columns, i
 
 class SigmaTest : public ::testing::TestWithParam<FeatureVariant> {};
 
-TEST_P(SigmaTest, MatchesJacobiSvdOnRandomWindows) {
-  const Skeleton skeleton = testing::CmuSkeleton();
-  const BodyPartChannels parts = *ResolveBodyParts(skeleton, CmuBodyPartMap());
-  const Motion motion = RandomMotion(62, 257, 120, 7);
+// Every window's feature against ReferenceFeature, with 12-frame windows every 5 frames (they
+// overlap, and the stride does not divide the window).
+void ExpectFeaturesMatchReference(const Motion& motion, const BodyPartChannels& parts,
+                                  FeatureVariant variant) {
   FeatureConfig config;
   config.window_seconds = 0.1;   // 12 frames
-  config.stride_seconds = 0.04;  // 5 frames: windows overlap and the stride does not divide W
-  config.variant = GetParam();
+  config.stride_seconds = 0.04;  // 5 frames
+  config.variant = variant;
   absl::StatusOr<FeatureMatrix> features = ExtractFeatures(motion, parts, config);
   ASSERT_TRUE(features.ok()) << features.status();
-  ASSERT_EQ(features->rows(), 1 + (257 - 12) / 5);
+  ASSERT_EQ(features->rows(), 1 + (motion.frame_count() - 12) / 5);
   for (Eigen::Index k = 0; k < features->rows(); ++k) {
     for (int p = 0; p < kBodyPartCount; ++p) {
       const double expected = ReferenceFeature(motion, parts.columns[p], static_cast<int>(k) * 5,
-                                               12, GetParam() != FeatureVariant::kRaw);
+                                               12, variant != FeatureVariant::kRaw);
       EXPECT_NEAR((*features)(k, p), expected, 1e-7 * expected) << "window " << k << " part " << p;
     }
   }
+}
+
+TEST_P(SigmaTest, MatchesJacobiSvdOnRandomWindows) {
+  const Skeleton skeleton = testing::CmuSkeleton();
+  const BodyPartChannels parts = *ResolveBodyParts(skeleton, CmuBodyPartMap());
+  ExpectFeaturesMatchReference(RandomMotion(62, 257, 120, 7), parts, GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(RawAndCentered, SigmaTest,
@@ -84,21 +90,7 @@ TEST_P(SigmaTest, MatchesJacobiSvdForPartWidthsThatNeedPadding) {
   parts.columns = {std::vector<int>{0}, std::vector<int>{1, 2, 3, 4, 5},
                    std::vector<int>{6, 7, 8, 9, 10, 11, 12, 13, 14}};
   parts.channel_count = 15;
-  const Motion motion = RandomMotion(15, 203, 120, 11);
-  FeatureConfig config;
-  config.window_seconds = 0.1;   // 12 frames
-  config.stride_seconds = 0.04;  // 5 frames
-  config.variant = GetParam();
-  absl::StatusOr<FeatureMatrix> features = ExtractFeatures(motion, parts, config);
-  ASSERT_TRUE(features.ok()) << features.status();
-  ASSERT_EQ(features->rows(), 1 + (203 - 12) / 5);
-  for (Eigen::Index k = 0; k < features->rows(); ++k) {
-    for (int p = 0; p < kBodyPartCount; ++p) {
-      const double expected = ReferenceFeature(motion, parts.columns[p], static_cast<int>(k) * 5,
-                                               12, GetParam() != FeatureVariant::kRaw);
-      EXPECT_NEAR((*features)(k, p), expected, 1e-7 * expected) << "window " << k << " part " << p;
-    }
-  }
+  ExpectFeaturesMatchReference(RandomMotion(15, 203, 120, 11), parts, GetParam());
 }
 
 TEST(LargestEigenvalueTest, MatchesSelfAdjointSolverWithWarmStarts) {
