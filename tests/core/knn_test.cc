@@ -51,17 +51,30 @@ TEST(KnnTest, ManyEqualHistogramsAreRankedBySmallerIdWhateverTheOrderOfStorage) 
     items.push_back({ids[i], shapes[i % 3]});
     ASSERT_TRUE(index.Add(ids[i], items.back().second).ok());
   }
-  for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
-                                 HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
-    for (const Histogram& query : shapes) {
-      const std::vector<Neighbor> got = index.Search(query, 25, metric);
-      const std::vector<Neighbor> want = BruteForce(items, query, 25, metric);
-      ASSERT_EQ(got.size(), want.size());
-      for (std::size_t i = 0; i < got.size(); ++i) {
-        EXPECT_EQ(got[i].id, want[i].id) << HistogramMetricName(metric) << " rank " << i;
+  const auto expect_brute_force_order = [&] {
+    for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
+                                   HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
+      for (const Histogram& query : shapes) {
+        const std::vector<Neighbor> got = index.Search(query, 25, metric);
+        const std::vector<Neighbor> want = BruteForce(items, query, 25, metric);
+        ASSERT_EQ(got.size(), want.size());
+        for (std::size_t i = 0; i < got.size(); ++i) {
+          EXPECT_EQ(got[i].id, want[i].id) << HistogramMetricName(metric) << " rank " << i;
+        }
       }
     }
+  };
+  expect_brute_force_order();
+  // Removal moves the last row into the hole: the smallest ids, removed first, must stop
+  // counting and the moved ones must count in their new block.
+  std::sort(items.begin(), items.end());
+  for (int i = 0; i < 1000; ++i) ASSERT_TRUE(index.Remove(items[2 * i].first).ok());
+  std::vector<std::pair<std::int64_t, Histogram>> kept;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i % 2 == 1 || i >= 2000) kept.push_back(items[i]);
   }
+  items = kept;
+  expect_brute_force_order();
 }
 
 TEST(KnnTest, EqualsBruteForceForEveryMetric) {
