@@ -4,7 +4,6 @@
 #include <grpcpp/completion_queue.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/health_check_service_interface.h>
-#include <grpcpp/server_builder.h>
 #include <grpcpp/support/byte_buffer.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -15,7 +14,6 @@
 #include <sstream>
 #include <vector>
 
-#include "server/rpc_log.h"
 #include "server/server_config.h"
 
 namespace motionq::server::testing {
@@ -62,42 +60,17 @@ void MakeTestCerts(const std::filesystem::path& dir) {
 }
 
 SecuredServer::SecuredServer(const std::string& db_path, const SecurityOptions& security) {
-  EngineOptions engine_options;
-  engine_options.db_path = db_path;
-  engine_options.default_codebook_path = DefaultCodebookPath();
-  auto engine = MotionEngine::Open(engine_options);
-  EXPECT_TRUE(engine.ok()) << engine.status();
-  if (!engine.ok()) return;
-  engine_ = *std::move(engine);
-  ingest_ = std::make_unique<IngestServiceImpl>(engine_.get());
-  query_ = std::make_unique<QueryServiceImpl>(engine_.get());
-  admin_ = std::make_unique<AdminServiceImpl>(engine_.get());
-
-  auto prepared = ServerSecurity::Create("127.0.0.1:0", security);
-  EXPECT_TRUE(prepared.ok()) << prepared.status();
-  if (!prepared.ok()) return;
-  security_ = *std::move(prepared);
-
-  grpc::EnableDefaultHealthCheckService(true);
-  grpc::ServerBuilder builder;
-  builder.AddListeningPort("127.0.0.1:0", security_->credentials(), &port_);
-  services_ = std::make_unique<GuardedServices>(ingest_.get(), query_.get(), admin_.get(),
-                                                CallGuards{security_->tokens(), nullptr});
-  services_->RegisterWith(builder);
-  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
-  interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
-  builder.experimental().SetInterceptorCreators(std::move(interceptors));
-  server_ = builder.BuildAndStart();
-  EXPECT_NE(server_, nullptr);
-  EXPECT_NE(port_, 0);
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.engine.db_path = db_path;
+  options.engine.default_codebook_path = DefaultCodebookPath();
+  options.security = security;
+  auto server = MotionqServer::Start(options);
+  EXPECT_TRUE(server.ok()) << server.status();
+  if (server.ok()) server_ = *std::move(server);
 }
 
-SecuredServer::~SecuredServer() {
-  if (server_) {
-    server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
-    server_->Wait();
-  }
-}
+SecuredServer::~SecuredServer() = default;
 
 grpc::Status RawCall(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
                      const std::string& request, const std::string& token, std::string* response) {

@@ -1,23 +1,18 @@
-// Helpers for the authentication and TLS tests: a real gRPC server with the real motionq
-// services over a real database, behind ServerSecurity; throwaway certificates; raw calls by
+// Helpers for the authentication and TLS tests: the real MotionqServer over a real database,
+// secured as asked; throwaway certificates; raw calls by
 // method name (so every method of a service can be tried without its request type).
 #ifndef MOTIONQ_TESTS_SERVER_SECURITY_TEST_UTIL_H_
 #define MOTIONQ_TESTS_SERVER_SECURITY_TEST_UTIL_H_
 
 #include <grpcpp/channel.h>
 #include <grpcpp/security/credentials.h>
-#include <grpcpp/server.h>
 
 #include <filesystem>
 #include <memory>
 #include <string>
 
-#include "server/admin_service.h"
-#include "server/guarded_services.h"
-#include "server/ingest_service.h"
-#include "server/motion_engine.h"
-#include "server/query_service.h"
 #include "server/security.h"
+#include "server/server.h"
 
 namespace motionq::server::testing {
 
@@ -28,25 +23,18 @@ void WriteFileBytes(const std::filesystem::path& path, const std::string& bytes,
 // Runs scripts/make-test-certs.sh into `dir` (see that script for the file names).
 void MakeTestCerts(const std::filesystem::path& dir);
 
-// The motionq services over a real database, on 127.0.0.1 with a port the OS chose, secured
-// by `security`.
+// MotionqServer over a real database, on 127.0.0.1 with a port the OS chose, secured by
+// `security`.
 class SecuredServer {
  public:
   SecuredServer(const std::string& db_path, const SecurityOptions& security);
   ~SecuredServer();
 
   bool started() const { return server_ != nullptr; }
-  int port() const { return port_; }
+  int port() const { return server_->port(); }
 
  private:
-  std::unique_ptr<MotionEngine> engine_;
-  std::unique_ptr<IngestServiceImpl> ingest_;
-  std::unique_ptr<QueryServiceImpl> query_;
-  std::unique_ptr<AdminServiceImpl> admin_;
-  std::unique_ptr<ServerSecurity> security_;
-  std::unique_ptr<GuardedServices> services_;
-  std::unique_ptr<grpc::Server> server_;
-  int port_ = 0;
+  std::unique_ptr<MotionqServer> server_;
 };
 
 // A unary call of `method` ("/pkg.Service/Method") with raw request bytes; client-streaming
