@@ -3,6 +3,8 @@
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <string>
+#include <vector>
 
 #include "core/amc_reader.h"
 #include "core/asf_reader.h"
@@ -61,29 +63,52 @@ void BM_FeaturesOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_FeaturesOnly)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
+// Histograms of short clips: counts of 10..40 windows over a skewed symbol distribution, so
+// that many clips share a histogram and the k-th distance is tied by thousands of others.
+Histogram CoarseHistogram(std::mt19937_64& rng) {
+  std::discrete_distribution<int> symbol({32, 16, 12, 8, 6, 4, 2, 1});
+  const int windows = std::uniform_int_distribution<int>(10, 40)(rng);
+  Histogram h{};
+  for (int w = 0; w < windows; ++w) h[symbol(rng)] += 1.0 / windows;
+  return h;
+}
+
+Histogram FineHistogram(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  Histogram h;
+  double total = 0;
+  for (double& bin : h) total += bin = unit(rng);
+  for (double& bin : h) bin /= total;
+  return h;
+}
+
+// Arguments: clips, metric, coarse (0: uniform random bins, 1: CoarseHistogram). Queries are
+// stored histograms, as SearchById's are.
 void BM_HistogramKnn(benchmark::State& state) {
   std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> unit(0, 1);
-  auto random_histogram = [&] {
-    Histogram h;
-    double total = 0;
-    for (double& bin : h) total += bin = unit(rng);
-    for (double& bin : h) bin /= total;
-    return h;
-  };
+  const auto histogram = state.range(2) ? CoarseHistogram : FineHistogram;
   HistogramIndex index;
-  for (int i = 0; i < state.range(0); ++i) (void)index.Add(i, random_histogram());
-  const Histogram query = random_histogram();
+  std::vector<Histogram> stored;
+  for (int i = 0; i < state.range(0); ++i) {
+    stored.push_back(histogram(rng));
+    (void)index.Add(i, stored.back());
+  }
   const HistogramMetric metric = static_cast<HistogramMetric>(state.range(1));
-  for (auto _ : state) benchmark::DoNotOptimize(index.Search(query, 10, metric));
+  std::size_t query = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(index.Search(stored[query], 10, metric));
+    query = (query + 7919) % stored.size();
+  }
   state.SetItemsProcessed(state.iterations() * state.range(0));
-  state.SetLabel(std::string(HistogramMetricName(metric)));
+  state.SetLabel(std::string(HistogramMetricName(metric)) + (state.range(2) ? " coarse" : ""));
 }
 BENCHMARK(BM_HistogramKnn)
-    ->Args({100000, 0})
-    ->Args({100000, 1})
-    ->Args({100000, 2})
-    ->Args({100000, 3})
+    ->Args({100000, 0, 0})
+    ->Args({100000, 1, 0})
+    ->Args({100000, 2, 0})
+    ->Args({100000, 3, 0})
+    ->Args({100000, 0, 1})
+    ->Args({100000, 2, 1})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_DtwFeatures(benchmark::State& state) {

@@ -48,7 +48,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
-#include "server/malloc_tuning.h"
+#include "server/process_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
 
@@ -239,7 +239,7 @@ long ProcStatusKb(const char* field) {
 }
 
 int Run(const Flags& flags) {
-  TuneMallocForLargeUploads();  // as motionq-server does
+  TuneProcessForServing();  // as motionq-server does
   const std::string data = MOTIONQ_TEST_DATA_DIR;
   const std::filesystem::path dir =
       std::filesystem::path(flags.db_dir) / ("motionq-server-bench-" + std::to_string(getpid()));

@@ -28,39 +28,56 @@ void BandLimits(int n, int m, double fraction, std::vector<int>& lo, std::vector
   hi[n - 1] = m - 1;
 }
 
+// Reused by every call on a thread, so that re-ranking a few dozen candidates allocates nothing.
+struct DtwScratch {
+  std::vector<int> lo, hi;
+  // Row buffers hold column j at index j + 1; index 0 is column -1, always +infinity.
+  std::vector<double> previous, current;
+  std::vector<double> local;  // the local costs of the row being filled
+};
+
 template <typename Cost>
 double Dtw(int n, int m, const DtwOptions& options, const Cost& cost) {
   if (n == 0 || m == 0) return kInfinity;
-  std::vector<int> lo, hi;
+  thread_local DtwScratch scratch;
+  std::vector<int>& lo = scratch.lo;
+  std::vector<int>& hi = scratch.hi;
   BandLimits(n, m, options.band_fraction, lo, hi);
   const double abandon = options.abandon_above * (n + m);
-  std::vector<double> previous(m, kInfinity), current(m, kInfinity);
-  // The column range each buffer holds finite values in (row i-1 and row i-2).
-  int previous_lo = 0, previous_hi = -1, current_lo = 0, current_hi = -1;
-  for (int i = 0; i < n; ++i) {
-    if (current_hi >= current_lo) {
-      std::fill(current.begin() + current_lo, current.begin() + current_hi + 1, kInfinity);
-    }
+  std::vector<double>& previous = scratch.previous;
+  std::vector<double>& current = scratch.current;
+  previous.assign(m + 1, kInfinity);
+  current.assign(m + 1, kInfinity);
+  scratch.local.resize(m);
+  double* local = scratch.local.data();
+
+  // Row 0 (lo[0] == 0): the only path runs along it.
+  double sum = 0;
+  for (int j = 0; j <= hi[0]; ++j) previous[j + 1] = sum += cost(0, j);
+  if (previous[1] > abandon) return kInfinity;
+  // The columns `current` holds finite values in (row i - 2), cleared before it is refilled.
+  int stale_lo = 0, stale_hi = -1, previous_lo = 0, previous_hi = hi[0];
+  for (int i = 1; i < n; ++i) {
+    std::fill(current.begin() + stale_lo + 1, current.begin() + stale_hi + 2, kInfinity);
+    const int first = lo[i], last = hi[i];
+    // Costs first: they do not depend on each other, so they overlap; the recurrence below is a
+    // chain through `left`.
+    for (int j = first; j <= last; ++j) local[j - first] = cost(i, j);
+    double left = kInfinity;  // the cell to the left, outside the band at j == first
     double row_min = kInfinity;
-    for (int j = lo[i]; j <= hi[i]; ++j) {
-      double best;
-      if (i == 0 && j == 0) {
-        best = 0;
-      } else {
-        best = previous[j];
-        if (j > 0) best = std::min({best, current[j - 1], previous[j - 1]});
-      }
-      current[j] = best + cost(i, j);
-      row_min = std::min(row_min, current[j]);
+    for (int j = first; j <= last; ++j) {
+      left = std::min({previous[j + 1], previous[j], left}) + local[j - first];
+      current[j + 1] = left;
+      row_min = std::min(row_min, left);
     }
     if (row_min > abandon) return kInfinity;
     std::swap(previous, current);
-    current_lo = previous_lo;
-    current_hi = previous_hi;
-    previous_lo = lo[i];
-    previous_hi = hi[i];
+    stale_lo = previous_lo;
+    stale_hi = previous_hi;
+    previous_lo = first;
+    previous_hi = last;
   }
-  return previous[m - 1] / (n + m);
+  return previous[m] / (n + m);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // Exact k-nearest-neighbour search over 8-bin histograms.
 //
 // Histograms are held in contiguous float arrays and scanned linearly; the distance loop has no
-// branches and is compiled for AVX2 too (chosen at run time), so it vectorises. Results are sorted
+// branches and is compiled for AVX2 too (chosen at run time), so it vectorises, and a block of
+// clips is looked at one by one only when one of them would enter the result. Results are sorted
 // by (distance, id): equal distances are broken by the smaller id, so results are deterministic.
 //
 // HistogramIndex is not synchronised: concurrent Search calls are safe, Add/Remove need
@@ -10,9 +11,8 @@
 #define MOTIONQ_CORE_KNN_H_
 
 #include <cstdint>
+#include <functional>
 #include <optional>
-#include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -27,37 +27,45 @@ struct Neighbor {
   friend bool operator==(const Neighbor&, const Neighbor&) = default;
 };
 
-// The k nearest of `ids.size()` histograms stored in `histograms` (ids.size() * 8 floats, row i
-// belongs to ids[i]), skipping `exclude` if given. Fewer than k results when there are fewer
-// candidates; k <= 0 gives none. Precondition: histograms.size() == ids.size() * 8.
-std::vector<Neighbor> NearestHistograms(std::span<const float> histograms,
-                                        std::span<const std::int64_t> ids, const Histogram& query,
-                                        int k, HistogramMetric metric,
-                                        std::optional<std::int64_t> exclude = std::nullopt);
-
 class HistogramIndex {
  public:
   // Histograms are stored in blocks of kBlockRows: bin-major within a block, so the distance
   // loop runs across kBlockRows clips at once.
   static constexpr int kBlockRows = 8;
 
-  // AlreadyExists if `id` is present.
+  // AlreadyExists if `id` is present; InvalidArgument if a bin is negative or not finite.
+  // Ids are best added in ascending order (appended in O(1)); a smaller id shifts the rows
+  // after it.
   absl::Status Add(std::int64_t id, const Histogram& histogram);
-  // NotFound if `id` is absent. Moves the last entry into the hole (O(1) after the lookup).
+  // NotFound if `id` is absent. Amortised O(1) after the lookup: removed rows are skipped by
+  // the scan and compacted once they are a quarter of all rows.
   absl::Status Remove(std::int64_t id);
 
+  // The k nearest histograms to `query`, skipping `exclude` and, when `admit` is given, every id
+  // it returns false for. `admit` is called only for ids close enough to enter the result, on
+  // the calling thread.
   std::vector<Neighbor> Search(const Histogram& query, int k, HistogramMetric metric,
-                               std::optional<std::int64_t> exclude = std::nullopt) const;
+                               std::optional<std::int64_t> exclude = std::nullopt,
+                               const std::function<bool(std::int64_t)>& admit = nullptr) const;
 
-  std::size_t size() const { return ids_.size(); }
+  std::size_t size() const { return ids_.size() - removed_; }
   bool Contains(std::int64_t id) const;
 
  private:
+  // Rows are kept in ascending id order, so of equal distances the first one scanned has the
+  // smaller id and the scan needs no tie test. Removed rows and the padding lanes of the last
+  // block hold NaN, which compares below no distance.
+  std::size_t LowerBound(std::int64_t id) const;
+  bool IsRemoved(std::size_t row) const;
+  void WriteRow(std::size_t row, const float* bins);  // bins[b] for b < 8, or NaN when null
+  void AppendRow(std::int64_t id);                    // a NaN row
+  void Compact();
   float* Slot(std::size_t row);  // bin 0 of `row`; bin b is at Slot(row)[b * kBlockRows]
+  const float* Slot(std::size_t row) const;
 
-  std::vector<float> blocks_;  // ceil(size() / kBlockRows) blocks of kBlockRows * 8 floats
-  std::vector<std::int64_t> ids_;
-  std::unordered_map<std::int64_t, std::size_t> rows_;  // id -> row
+  std::vector<float> blocks_;      // ceil(ids_.size() / kBlockRows) blocks of kBlockRows * 8
+  std::vector<std::int64_t> ids_;  // ascending; removed rows keep their id until compacted
+  std::size_t removed_ = 0;
 };
 
 }  // namespace motionq

@@ -27,26 +27,20 @@ absl::StatusOr<Rerank> ParseRerank(std::string_view name) {
                                                  "' (expected none, dtw-features or dtw-symbols)"));
 }
 
-std::vector<Neighbor> RerankByDtw(const RetrievalItem& query, std::span<const Neighbor> candidates,
-                                  const std::function<const RetrievalItem*(std::int64_t)>& lookup,
-                                  int k, Rerank rerank, const DtwOptions& dtw) {
+std::vector<Neighbor> RerankByDtw(std::span<const Neighbor> candidates,
+                                  const CandidateDtw& dtw_distance, int k, const DtwOptions& dtw) {
   std::vector<Neighbor> scored;
   if (k <= 0) return scored;
   auto before = [](const Neighbor& a, const Neighbor& b) {
     return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);
   };
-  for (const Neighbor& candidate : candidates) {
-    const RetrievalItem* item = lookup(candidate.id);
-    if (item == nullptr) continue;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
     DtwOptions options = dtw;
     // Once k are scored, a candidate only matters if it can beat the k-th best.
     if (static_cast<int>(scored.size()) >= k) {
       options.abandon_above = std::min(options.abandon_above, scored[k - 1].distance);
     }
-    const double distance = rerank == Rerank::kDtwSymbols
-                                ? DtwDistance(query.symbols, item->symbols, options)
-                                : DtwDistance(query.features, item->features, options);
-    Neighbor scored_candidate{candidate.id, distance};
+    const Neighbor scored_candidate{candidates[i].id, dtw_distance(i, options)};
     scored.insert(std::upper_bound(scored.begin(), scored.end(), scored_candidate, before),
                   scored_candidate);
   }
@@ -71,13 +65,12 @@ std::vector<Neighbor> RetrievalIndex::Search(const RetrievalItem& query, int k,
   }
   const std::vector<Neighbor> candidates =
       histograms_.Search(query.histogram, std::max(k, options.candidates), options.metric, exclude);
-  return RerankByDtw(
-      query, candidates,
-      [this](std::int64_t id) -> const RetrievalItem* {
-        auto it = items_.find(id);
-        return it == items_.end() ? nullptr : &it->second;
-      },
-      k, options.rerank, options.dtw);
+  const auto dtw_distance = [&](std::size_t candidate, const DtwOptions& dtw) {
+    const RetrievalItem& item = items_.at(candidates[candidate].id);  // mirrors histograms_
+    return options.rerank == Rerank::kDtwSymbols ? DtwDistance(query.symbols, item.symbols, dtw)
+                                                 : DtwDistance(query.features, item.features, dtw);
+  };
+  return RerankByDtw(candidates, dtw_distance, k, options.dtw);
 }
 
 }  // namespace motionq

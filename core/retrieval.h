@@ -47,11 +47,12 @@ struct RetrievalItem {
   std::vector<Symbol> symbols;
 };
 
-// Re-scores `candidates` by DTW between `query` and lookup(id) and returns the k best, sorted
-// by (distance, id). Candidates whose lookup returns nullptr are dropped.
-std::vector<Neighbor> RerankByDtw(const RetrievalItem& query, std::span<const Neighbor> candidates,
-                                  const std::function<const RetrievalItem*(std::int64_t)>& lookup,
-                                  int k, Rerank rerank, const DtwOptions& dtw);
+// Re-scores candidates[i] by dtw_distance(i, options), a DTW distance under `options`: `dtw`
+// with abandon_above lowered to the k-th best so far (an abandoned candidate scores +infinity).
+// Returns the k best, sorted by (distance, id).
+using CandidateDtw = std::function<double(std::size_t candidate, const DtwOptions& options)>;
+std::vector<Neighbor> RerankByDtw(std::span<const Neighbor> candidates,
+                                  const CandidateDtw& dtw_distance, int k, const DtwOptions& dtw);
 
 class RetrievalIndex {
  public:

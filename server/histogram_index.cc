@@ -1,8 +1,8 @@
 #include "server/histogram_index.h"
 
 #include <algorithm>
+#include <functional>
 #include <mutex>
-#include <span>
 
 namespace motionq::server {
 
@@ -28,13 +28,17 @@ void SharedHistogramIndex::Reset(std::int64_t codebook_version,
   histograms_ = HistogramIndex();
   clips_.clear();
   clips_.reserve(clips.size());
+  // In id order, each histogram is appended.
+  std::sort(clips.begin(), clips.end(), [](const IndexedClipInfo& a, const IndexedClipInfo& b) {
+    return a.clip_id < b.clip_id;
+  });
   for (auto& clip : clips) UpsertLocked(std::move(clip));
 }
 
 void SharedHistogramIndex::UpsertLocked(IndexedClipInfo clip) {
   const std::int64_t id = clip.clip_id;
   if (histograms_.Contains(id)) histograms_.Remove(id).IgnoreError();  // replaced just below
-  histograms_.Add(id, clip.histogram).IgnoreError();                   // cannot exist any more
+  histograms_.Add(id, clip.histogram).IgnoreError();  // finite (quantized), and absent now
   clips_.insert_or_assign(id, std::move(clip));
 }
 
@@ -66,19 +70,12 @@ std::vector<IndexHit> SharedHistogramIndex::Search(const IndexSearch& search) co
   for (int bin = 0; bin < kSymbolCount; ++bin) query[bin] = static_cast<float>(search.query[bin]);
 
   std::shared_lock lock = ReaderLock();
-  std::vector<Neighbor> neighbors;
-  if (search.filter.empty()) {
-    neighbors = histograms_.Search(query, search.k, search.metric, search.exclude);
-  } else {
-    std::vector<float> histograms;
-    std::vector<std::int64_t> ids;
-    for (const auto& [id, clip] : clips_) {
-      if (!search.filter.Matches(clip)) continue;
-      ids.push_back(id);
-      histograms.insert(histograms.end(), clip.histogram.begin(), clip.histogram.end());
-    }
-    neighbors = NearestHistograms(histograms, ids, query, search.k, search.metric, search.exclude);
+  std::function<bool(std::int64_t)> admit;
+  if (!search.filter.empty()) {
+    admit = [&](std::int64_t id) { return search.filter.Matches(clips_.at(id)); };
   }
+  const std::vector<Neighbor> neighbors =
+      histograms_.Search(query, search.k, search.metric, search.exclude, admit);
   std::vector<IndexHit> hits;
   hits.reserve(neighbors.size());
   for (const Neighbor& neighbor : neighbors) {

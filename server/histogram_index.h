@@ -1,9 +1,9 @@
 // The server's in-memory search index: every stored clip's histogram under the active
 // codebook, with the clip fields that searches filter on and that hits report.
 //
-// Histograms live in core/knn's HistogramIndex (contiguous bin-major float blocks), so an
-// unfiltered search over 100,000 clips is one vectorised pass. A filtered search first gathers
-// the matching clips' histograms, then scans them with NearestHistograms.
+// Histograms live in core/knn's HistogramIndex (contiguous bin-major float blocks), so a search
+// over 100,000 clips is one vectorised pass; a filter is checked only for clips close enough to
+// enter the result.
 //
 // Thread safety: all methods may be called concurrently. Searches take a shared lock;
 // Upsert/Remove/Reset take an exclusive one, so a search sees the index either before or after

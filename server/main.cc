@@ -15,13 +15,13 @@
 #include <thread>
 #include <vector>
 
-#include "server/malloc_tuning.h"
+#include "server/process_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
 
 int main(int argc, char** argv) {
   using motionq::server::MotionqServer;
-  motionq::server::TuneMallocForLargeUploads();
+  motionq::server::TuneProcessForServing();
 
   // Before any thread exists, so that every thread (gRPC's included) inherits the mask.
   sigset_t signals;

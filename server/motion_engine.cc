@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <system_error>
 #include <utility>
 
@@ -477,41 +478,37 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
                                           : std::max(2 * params.k, 32);
   std::vector<IndexHit> candidates = index_.Search(search);
 
-  RetrievalItem query_item;
-  query_item.histogram = query;
-  if (params.rerank == Rerank::kDtwFeatures && query_features) {
-    query_item.features = *query_features;
-  }
-  if (params.rerank == Rerank::kDtwSymbols) query_item.symbols = RunLengthDecode(query_runs);
-
-  std::unordered_map<std::int64_t, RetrievalItem> items;
-  std::unordered_map<std::int64_t, const IndexHit*> candidate_of;
-  std::vector<Neighbor> neighbors;
-  for (const IndexHit& candidate : candidates) {
-    const std::int64_t id = candidate.clip.clip_id;
-    RetrievalItem item;
-    item.histogram = candidate.clip.histogram;
+  // The candidates that can be re-scored, with what DTW compares; features are shared with the
+  // index, symbols read from the store.
+  std::vector<Neighbor> rescored;
+  std::vector<IndexHit*> hit_of;
+  std::vector<std::vector<Symbol>> symbols_of;
+  for (IndexHit& candidate : candidates) {
     if (params.rerank == Rerank::kDtwFeatures) {
       if (!candidate.clip.features) continue;
-      item.features = *candidate.clip.features;
     } else {
-      auto quantization = store_->GetQuantization(id, codebook->version);
+      auto quantization = store_->GetQuantization(candidate.clip.clip_id, codebook->version);
       if (absl::IsNotFound(quantization.status())) continue;  // deleted meanwhile
       if (!quantization.ok()) return quantization.status();
-      item.symbols = RunLengthDecode(quantization->runs);
+      symbols_of.push_back(RunLengthDecode(quantization->runs));
     }
-    items.emplace(id, std::move(item));
-    candidate_of.emplace(id, &candidate);
-    neighbors.push_back({id, candidate.distance});
+    rescored.push_back({candidate.clip.clip_id, candidate.distance});
+    hit_of.push_back(&candidate);
   }
-  const auto lookup = [&items](std::int64_t id) -> const RetrievalItem* {
-    auto it = items.find(id);
-    return it == items.end() ? nullptr : &it->second;
+  const std::vector<Symbol> query_symbols =
+      params.rerank == Rerank::kDtwSymbols ? RunLengthDecode(query_runs) : std::vector<Symbol>();
+  const auto dtw_distance = [&](std::size_t candidate, const DtwOptions& dtw) {
+    if (params.rerank == Rerank::kDtwSymbols) {
+      return DtwDistance(query_symbols, symbols_of[candidate], dtw);
+    }
+    return query_features ? DtwDistance(*query_features, *hit_of[candidate]->clip.features, dtw)
+                          : std::numeric_limits<double>::infinity();
   };
-  for (const Neighbor& neighbor :
-       RerankByDtw(query_item, neighbors, lookup, params.k, params.rerank, kRerankDtw)) {
-    const IndexHit& candidate = *candidate_of.at(neighbor.id);
-    result.hits.push_back({candidate.clip, neighbor.distance, candidate.distance});
+  for (const Neighbor& neighbor : RerankByDtw(rescored, dtw_distance, params.k, kRerankDtw)) {
+    const auto at = std::find_if(rescored.begin(), rescored.end(),
+                                 [&](const Neighbor& n) { return n.id == neighbor.id; });
+    IndexHit& candidate = *hit_of[at - rescored.begin()];
+    result.hits.push_back({std::move(candidate.clip), neighbor.distance, candidate.distance});
   }
   result.query_runs = std::move(query_runs);
   return result;

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
+#include <string>
 
 namespace motionq {
 namespace {
@@ -65,8 +67,7 @@ TEST(KnnTest, ManyEqualHistogramsAreRankedBySmallerIdWhateverTheOrderOfStorage) 
     }
   };
   expect_brute_force_order();
-  // Removal moves the last row into the hole: the smallest ids, removed first, must stop
-  // counting and the moved ones must count in their new block.
+  // Removed rows must stop counting, before and after the index compacts them.
   std::sort(items.begin(), items.end());
   for (int i = 0; i < 1000; ++i) ASSERT_TRUE(index.Remove(items[2 * i].first).ok());
   std::vector<std::pair<std::int64_t, Histogram>> kept;
@@ -135,29 +136,53 @@ TEST(KnnTest, ExcludeRemoveAndSmallK) {
   EXPECT_NEAR(after[1].distance, 2.0, 1e-6);
 }
 
-}  // namespace
-}  // namespace motionq
-
-namespace motionq {
-namespace {
-
-TEST(KnnTest, RowMajorArrayScanEqualsTheIndex) {
-  std::mt19937_64 rng(23);
-  std::vector<float> rows;
-  std::vector<std::int64_t> ids;
+TEST(KnnTest, AdmitRestrictsTheSearchToTheIdsItAccepts) {
+  std::mt19937_64 rng(29);
   HistogramIndex index;
-  for (int i = 0; i < 37; ++i) {  // not a multiple of the block size
+  std::vector<std::pair<std::int64_t, Histogram>> even;
+  for (std::int64_t id = 1; id <= 500; ++id) {
     const Histogram h = RandomHistogram(rng);
-    for (double bin : h) rows.push_back(static_cast<float>(bin));
-    ids.push_back(1000 - i);
-    ASSERT_TRUE(index.Add(ids.back(), h).ok());
+    ASSERT_TRUE(index.Add(id, h).ok());
+    if (id % 2 == 0) even.push_back({id, h});
   }
-  for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
-                                 HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
+  const auto is_even = [](std::int64_t id) { return id % 2 == 0; };
+  for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kChiSquare}) {
     const Histogram query = RandomHistogram(rng);
-    EXPECT_EQ(NearestHistograms(rows, ids, query, 5, metric, ids[3]),
-              index.Search(query, 5, metric, ids[3]));
+    const std::vector<Neighbor> got = index.Search(query, 10, metric, std::nullopt, is_even);
+    const std::vector<Neighbor> want = BruteForce(even, query, 10, metric);
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].id, want[i].id);
   }
+  EXPECT_TRUE(index
+                  .Search(RandomHistogram(rng), 10, HistogramMetric::kL1, std::nullopt,
+                          [](std::int64_t) { return false; })
+                  .empty());
+}
+
+TEST(KnnTest, RemovedIdsCanBeAddedAgainAndNonFiniteBinsAreRejected) {
+  HistogramIndex index;
+  for (std::int64_t id = 1; id <= 40; ++id) {
+    ASSERT_TRUE(index.Add(id, {1, 0, 0, 0, 0, 0, 0, 0}).ok());
+  }
+  for (std::int64_t id = 1; id <= 40; id += 2) ASSERT_TRUE(index.Remove(id).ok());  // compacts
+  ASSERT_TRUE(index.Remove(40).ok());
+  EXPECT_FALSE(index.Contains(40));
+  ASSERT_TRUE(index.Add(40, {0, 1, 0, 0, 0, 0, 0, 0}).ok());
+  ASSERT_TRUE(index.Add(3, {0, 1, 0, 0, 0, 0, 0, 0}).ok());  // before every stored id but 2
+  EXPECT_EQ(index.size(), 21u);
+  const std::vector<Neighbor> got = index.Search({0, 1, 0, 0, 0, 0, 0, 0}, 3, HistogramMetric::kL1);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[0], (Neighbor{3, 0.0}));
+  EXPECT_EQ(got[1], (Neighbor{40, 0.0}));
+  EXPECT_EQ(got[2], (Neighbor{2, 2.0}));
+
+  Histogram bad = {0.5, 0.5, 0, 0, 0, 0, 0, 0};
+  bad[1] = std::numeric_limits<double>::quiet_NaN();
+  const absl::Status status = index.Add(99, bad);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("bin 1"), std::string::npos) << status;
+  EXPECT_FALSE(index.Contains(99));
+  EXPECT_EQ(index.size(), 21u);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
-#include "server/malloc_tuning.h"
+#include "server/process_tuning.h"
 
 #include <algorithm>
 #include <thread>
+
+#include "absl/synchronization/mutex.h"
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -9,7 +11,7 @@
 
 namespace motionq::server {
 
-void TuneMallocForLargeUploads() {
+void TuneProcessForServing() {
 #if defined(__GLIBC__)
   // 32 MiB is the largest mmap threshold glibc accepts on 64-bit.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
@@ -18,6 +20,7 @@ void TuneMallocForLargeUploads() {
   // default of 8 arenas per core an upload usually lands on a cold one. One per core suffices.
   mallopt(M_ARENA_MAX, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 #endif
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
 }
 
 }  // namespace motionq::server

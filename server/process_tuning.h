@@ -1,0 +1,26 @@
+// Process-wide settings for a serving process: glibc malloc and abseil's mutexes.
+//
+// malloc: one upload moves tens of megabytes through short-lived buffers (gRPC messages, the AMC
+// text, the parsed frames, the compressed copy). With glibc's defaults, blocks that large are
+// mmap'ed and unmapped again, or trimmed off the top of the heap, on every free, so each upload
+// pays fresh page faults and TLB shootdowns for all of them; on the 2-core VM here that was half
+// the server time of a 10,000-frame upload. Serving blocks below 32 MiB from the heap, keeping
+// up to 128 MiB of freed memory there and one arena per core lets the next upload reuse warm
+// pages.
+//
+// Mutexes: Debian's abseil is built with deadlock detection on, so every absl::Mutex that gRPC
+// locks also updates a process-wide lock graph under a global spin lock; perf showed it at 3-4%
+// of a loaded server's CPU. The server's own locks are std:: ones and tested under sanitizers.
+//
+// Call once at start-up, before other threads exist. The malloc part has no effect with another
+// C library.
+#ifndef MOTIONQ_SERVER_PROCESS_TUNING_H_
+#define MOTIONQ_SERVER_PROCESS_TUNING_H_
+
+namespace motionq::server {
+
+void TuneProcessForServing();
+
+}  // namespace motionq::server
+
+#endif  // MOTIONQ_SERVER_PROCESS_TUNING_H_
