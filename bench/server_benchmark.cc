@@ -285,7 +285,7 @@ int Run(const Flags& flags) {
   const std::vector<std::pair<std::string, Call>> calls = {
       {"echo (health Check)", echo},
       {"SearchById, histogram only (RERANK_NONE)", search(v1::RERANK_NONE)},
-      {"SearchById, default (DTW re-rank of 32 candidates)", search(v1::RERANK_UNSPECIFIED)},
+      {"SearchById, default (DTW re-rank of 16 candidates)", search(v1::RERANK_UNSPECIFIED)},
   };
 
   // The same searches straight on the engine: what the server adds to gRPC's own cost.

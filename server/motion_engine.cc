@@ -18,8 +18,9 @@ namespace {
 
 constexpr std::size_t kMaxNameBytes = 256;
 constexpr double kMaxFps = 10000;
-// The DTW settings of the evaluated default configuration (core/README.md).
+// The re-ranking settings of the evaluated default configuration (core/README.md).
 constexpr DtwOptions kRerankDtw = RetrievalOptions{}.dtw;
+constexpr int kRerankCandidates = RetrievalOptions{}.candidates;
 
 absl::Status Annotate(const absl::Status& status, std::string_view context) {
   return absl::Status(status.code(), absl::StrCat(std::string(context), ": ", status.message()));
@@ -474,8 +475,8 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
     return result;
   }
 
-  search.k = params.rerank_candidates > 0 ? std::max(params.rerank_candidates, params.k)
-                                          : std::max(2 * params.k, 32);
+  search.k = std::max(params.k,
+                      params.rerank_candidates > 0 ? params.rerank_candidates : kRerankCandidates);
   std::vector<IndexHit> candidates = index_.Search(search);
 
   // The candidates that can be re-scored, with what DTW compares; features are shared with the

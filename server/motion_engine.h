@@ -149,7 +149,7 @@ struct SearchParams {
   int k = 10;
   HistogramMetric metric = HistogramMetric::kChiSquare;
   Rerank rerank = Rerank::kDtwFeatures;
-  int rerank_candidates = 0;  // 0 = max(2k, 32)
+  int rerank_candidates = 0;  // at least k; 0 = the evaluated default, 16
   IndexFilter filter;
   bool include_self = false;  // SearchById only
 };
