@@ -39,7 +39,7 @@ void SharedHistogramIndex::UpsertLocked(IndexedClipInfo clip) {
   const std::int64_t id = clip.clip_id;
   if (histograms_.Contains(id)) histograms_.Remove(id).IgnoreError();  // replaced just below
   histograms_.Add(id, clip.histogram).IgnoreError();  // finite (quantized), and absent now
-  clips_.insert_or_assign(id, std::move(clip));
+  clips_.insert_or_assign(id, std::make_shared<const IndexedClipInfo>(std::move(clip)));
 }
 
 void SharedHistogramIndex::Upsert(IndexedClipInfo clip) {
@@ -56,10 +56,10 @@ bool SharedHistogramIndex::Remove(std::int64_t clip_id) {
   return true;
 }
 
-std::optional<IndexedClipInfo> SharedHistogramIndex::Find(std::int64_t clip_id) const {
+std::shared_ptr<const IndexedClipInfo> SharedHistogramIndex::Find(std::int64_t clip_id) const {
   std::shared_lock lock = ReaderLock();
   auto it = clips_.find(clip_id);
-  if (it == clips_.end()) return std::nullopt;
+  if (it == clips_.end()) return nullptr;
   return it->second;
 }
 
@@ -72,7 +72,7 @@ std::vector<IndexHit> SharedHistogramIndex::Search(const IndexSearch& search) co
   std::shared_lock lock = ReaderLock();
   std::function<bool(std::int64_t)> admit;
   if (!search.filter.empty()) {
-    admit = [&](std::int64_t id) { return search.filter.Matches(clips_.at(id)); };
+    admit = [&](std::int64_t id) { return search.filter.Matches(*clips_.at(id)); };
   }
   const std::vector<Neighbor> neighbors =
       histograms_.Search(query, search.k, search.metric, search.exclude, admit);

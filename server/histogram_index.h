@@ -57,7 +57,7 @@ struct IndexFilter {
 };
 
 struct IndexHit {
-  IndexedClipInfo clip;
+  std::shared_ptr<const IndexedClipInfo> clip;  // never null; shared with the index
   double distance = 0;
 };
 
@@ -78,7 +78,8 @@ class SharedHistogramIndex {
   // False when the id was not indexed.
   bool Remove(std::int64_t clip_id);
 
-  std::optional<IndexedClipInfo> Find(std::int64_t clip_id) const;
+  // Null when the id is not indexed. The entry stays valid after a later Upsert or Remove.
+  std::shared_ptr<const IndexedClipInfo> Find(std::int64_t clip_id) const;
   // The k nearest clips, closest first, ties by smaller id.
   std::vector<IndexHit> Search(const IndexSearch& search) const;
 
@@ -95,7 +96,7 @@ class SharedHistogramIndex {
   mutable std::shared_mutex mutex_;
   std::int64_t codebook_version_ = 0;
   HistogramIndex histograms_;  // the same ids as `clips_`
-  std::unordered_map<std::int64_t, IndexedClipInfo> clips_;
+  std::unordered_map<std::int64_t, std::shared_ptr<const IndexedClipInfo>> clips_;
 };
 
 }  // namespace motionq::server

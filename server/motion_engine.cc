@@ -427,7 +427,7 @@ absl::Status MotionEngine::DeleteClip(std::int64_t clip_id) {
 absl::StatusOr<SearchResult> MotionEngine::SearchById(std::int64_t clip_id,
                                                       const SearchParams& params) {
   const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
-  std::optional<IndexedClipInfo> query = index_.Find(clip_id);
+  const std::shared_ptr<const IndexedClipInfo> query = index_.Find(clip_id);
   if (!query) return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
   std::vector<SymbolRun> runs;
   if (params.rerank == Rerank::kDtwSymbols) {
@@ -486,14 +486,14 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
   std::vector<std::vector<Symbol>> symbols_of;
   for (IndexHit& candidate : candidates) {
     if (params.rerank == Rerank::kDtwFeatures) {
-      if (!candidate.clip.features) continue;
+      if (!candidate.clip->features) continue;
     } else {
-      auto quantization = store_->GetQuantization(candidate.clip.clip_id, codebook->version);
+      auto quantization = store_->GetQuantization(candidate.clip->clip_id, codebook->version);
       if (absl::IsNotFound(quantization.status())) continue;  // deleted meanwhile
       if (!quantization.ok()) return quantization.status();
       symbols_of.push_back(RunLengthDecode(quantization->runs));
     }
-    rescored.push_back({candidate.clip.clip_id, candidate.distance});
+    rescored.push_back({candidate.clip->clip_id, candidate.distance});
     hit_of.push_back(&candidate);
   }
   const std::vector<Symbol> query_symbols =
@@ -502,7 +502,7 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
     if (params.rerank == Rerank::kDtwSymbols) {
       return DtwDistance(query_symbols, symbols_of[candidate], dtw);
     }
-    return query_features ? DtwDistance(*query_features, *hit_of[candidate]->clip.features, dtw)
+    return query_features ? DtwDistance(*query_features, *hit_of[candidate]->clip->features, dtw)
                           : std::numeric_limits<double>::infinity();
   };
   for (const Neighbor& neighbor : RerankByDtw(rescored, dtw_distance, params.k, kRerankDtw)) {

@@ -155,9 +155,9 @@ struct SearchParams {
 };
 
 struct SearchHitResult {
-  IndexedClipInfo clip;
-  double distance = 0;            // histogram distance, or DTW cost when re-ranked
-  double histogram_distance = 0;  // always the histogram distance
+  std::shared_ptr<const IndexedClipInfo> clip;  // never null
+  double distance = 0;                          // histogram distance, or DTW cost when re-ranked
+  double histogram_distance = 0;                // always the histogram distance
 };
 
 struct SearchResult {

@@ -53,12 +53,12 @@ void ToProto(const SearchResult& result, const SearchParams& params, v1::SearchR
   proto->mutable_hits()->Reserve(static_cast<int>(result.hits.size()));
   for (const SearchHitResult& hit : result.hits) {
     v1::SearchHit* out = proto->add_hits();
-    out->set_clip_id(hit.clip.clip_id);
-    out->set_name(hit.clip.name);
-    out->set_label(hit.clip.label);
+    out->set_clip_id(hit.clip->clip_id);
+    out->set_name(hit.clip->name);
+    out->set_label(hit.clip->label);
     out->set_distance(hit.distance);
     out->set_histogram_distance(hit.histogram_distance);
-    ToProto(hit.clip.histogram, out->mutable_histogram());
+    ToProto(hit.clip->histogram, out->mutable_histogram());
   }
   ToProto(result.query_histogram, proto->mutable_query_histogram());
   proto->set_metric(MetricToProto(params.metric));

@@ -83,7 +83,7 @@ TEST(HistogramIndexTest, SearchMatchesBruteForceThroughUpsertsAndRemovals) {
     search.metric = HistogramMetric::kL1;
     if (trial % 2) search.filter.label = "walk";
     std::vector<std::int64_t> got;
-    for (const IndexHit& hit : index.Search(search)) got.push_back(hit.clip.clip_id);
+    for (const IndexHit& hit : index.Search(search)) got.push_back(hit.clip->clip_id);
     EXPECT_EQ(got, BruteForce(expected, search.query, search.k, search.filter));
   }
 }
@@ -96,11 +96,11 @@ TEST(HistogramIndexTest, OwnHistogramIsAtDistanceZeroAndCanBeExcluded) {
   IndexSearch search{own, 3, HistogramMetric::kChiSquare, {}, std::nullopt};
   auto hits = index.Search(search);
   ASSERT_EQ(hits.size(), 3u);
-  EXPECT_EQ(hits[0].clip.clip_id, 4);
+  EXPECT_EQ(hits[0].clip->clip_id, 4);
   EXPECT_EQ(hits[0].distance, 0.0);
   search.exclude = 4;
-  for (const IndexHit& hit : index.Search(search)) EXPECT_NE(hit.clip.clip_id, 4);
-  EXPECT_FALSE(index.Find(11).has_value());
+  for (const IndexHit& hit : index.Search(search)) EXPECT_NE(hit.clip->clip_id, 4);
+  EXPECT_EQ(index.Find(11), nullptr);
 }
 
 TEST(HistogramIndexTest, TagFilterNeedsEveryTag) {
@@ -116,7 +116,7 @@ TEST(HistogramIndexTest, TagFilterNeedsEveryTag) {
   search.filter.tags = {{"site", "north"}, {"week", "3"}};
   auto hits = index.Search(search);
   ASSERT_EQ(hits.size(), 1u);
-  EXPECT_EQ(hits[0].clip.clip_id, 1);
+  EXPECT_EQ(hits[0].clip->clip_id, 1);
 }
 
 TEST(HistogramIndexTest, ConcurrentReadersAndWritersKeepTheIndexConsistent) {
@@ -148,8 +148,8 @@ TEST(HistogramIndexTest, ConcurrentReadersAndWritersKeepTheIndexConsistent) {
   for (std::thread& reader : readers) reader.join();
   EXPECT_EQ(bad.load(), 0);
   EXPECT_EQ(index.size(), 1000u);
-  EXPECT_TRUE(index.Find(3000).has_value());
-  EXPECT_FALSE(index.Find(2000).has_value());
+  EXPECT_NE(index.Find(3000), nullptr);
+  EXPECT_EQ(index.Find(2000), nullptr);
 }
 
 }  // namespace
