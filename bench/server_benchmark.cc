@@ -13,8 +13,10 @@
 //   engine      MotionEngine::SearchById called in-process (no gRPC): p50 / p99, both modes.
 //   latency     one client thread, sequential calls: p50 / p99 of echo, SearchById with
 //               histogram ranking only (RERANK_NONE) and SearchById with the default DTW
-//               re-ranking of the histogram candidates; random query ids.
-//   throughput  4 and 8 client threads for --seconds each: calls per second of the same three.
+//               re-ranking of the histogram candidates; random query ids. Measured in blocks
+//               of calls, the kinds taking turns (one block per kind per round).
+//   throughput  4 and 8 client threads, calls per second of the same three, in rounds of about
+//               a second (--seconds rounds, kinds taking turns); the median round.
 //   upload      UploadClip of a 10,000-frame clip (07_01.amc's frames looped and renumbered):
 //               server time from the server's own per-RPC log line, and client round trip;
 //               median of 5 uploads.
@@ -157,21 +159,33 @@ struct Latency {
   double p99_us = 0;
 };
 
-Latency MeasureLatency(const Call& call, int calls) {
+// `calls` sequential calls of each kind, in `rounds` blocks per kind taking turns: each kind
+// sees its own steady state (back-to-back calls of one kind), and a busy spell of this shared
+// machine falls on all kinds alike.
+std::vector<Latency> MeasureLatencies(const std::vector<Call>& kinds, int calls, int rounds) {
   std::mt19937 random(5);
-  for (int i = 0; i < calls / 10; ++i) call(random);  // warm-up
-  std::vector<double> micros;
-  micros.reserve(calls);
-  for (int i = 0; i < calls; ++i) {
-    const auto start = Clock::now();
-    if (!call(random)) {
-      std::fprintf(stderr, "call failed\n");
-      std::exit(1);
+  std::vector<std::vector<double>> micros(kinds.size());
+  for (int round = 0; round < rounds; ++round) {
+    for (std::size_t kind = 0; kind < kinds.size(); ++kind) {
+      const int block = calls / rounds;
+      for (int i = 0; i < block / 10; ++i) kinds[kind](random);  // warm-up
+      for (int i = 0; i < block; ++i) {
+        const auto start = Clock::now();
+        if (!kinds[kind](random)) {
+          std::fprintf(stderr, "call failed\n");
+          std::exit(1);
+        }
+        micros[kind].push_back(
+            std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+      }
     }
-    micros.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
   }
-  std::sort(micros.begin(), micros.end());
-  return {micros[micros.size() / 2], micros[micros.size() * 99 / 100]};
+  std::vector<Latency> latencies;
+  for (std::vector<double>& kind : micros) {
+    std::sort(kind.begin(), kind.end());
+    latencies.push_back({kind[kind.size() / 2], kind[kind.size() * 99 / 100]});
+  }
+  return latencies;
 }
 
 double MeasureThroughput(const Call& call, int threads, double seconds) {
@@ -301,20 +315,44 @@ int Run(const Flags& flags) {
   std::printf("\n%d clips indexed; top_k 10, chi-square\n", static_cast<int>(clip_count));
   std::printf("%-52s %9s %9s\n", "in-process MotionEngine::SearchById (no gRPC)", "p50 us",
               "p99 us");
-  for (const auto& [name, rerank] : {std::pair{"histogram only", Rerank::kNone},
-                                     std::pair{"default (DTW re-rank)", Rerank::kDtwFeatures}}) {
-    const Latency latency = MeasureLatency(engine_search(rerank), flags.latency_calls);
-    std::printf("  %-50s %9.0f %9.0f\n", name, latency.p50_us, latency.p99_us);
+  const int rounds = std::max(1, static_cast<int>(flags.seconds + 0.5));
+  const std::vector<Latency> in_process =
+      MeasureLatencies({engine_search(Rerank::kNone), engine_search(Rerank::kDtwFeatures)},
+                       flags.latency_calls, rounds);
+  std::printf("  %-50s %9.0f %9.0f\n", "histogram only", in_process[0].p50_us,
+              in_process[0].p99_us);
+  std::printf("  %-50s %9.0f %9.0f\n", "default (DTW re-rank)", in_process[1].p50_us,
+              in_process[1].p99_us);
+
+  // Throughput: kinds take turns in rounds of about a second; the median round is reported.
+  std::vector<Call> kinds;
+  for (const auto& [name, call] : calls) kinds.push_back(call);
+  const std::vector<Latency> latencies = MeasureLatencies(kinds, flags.latency_calls, rounds);
+  std::vector<std::vector<double>> four(calls.size()), eight(calls.size());
+  for (int round = 0; round < rounds; ++round) {
+    for (std::size_t kind = 0; kind < calls.size(); ++kind) {
+      four[kind].push_back(MeasureThroughput(kinds[kind], 4, flags.seconds / rounds));
+      eight[kind].push_back(MeasureThroughput(kinds[kind], 8, flags.seconds / rounds));
+    }
   }
-  std::printf("\nover gRPC, loopback\n");
+  const auto median = [](std::vector<double> values) {
+    std::sort(values.begin(), values.end());
+    return values[values.size() / 2];
+  };
+  std::printf(
+      "\nover gRPC, loopback (latency in %d blocks per kind; throughput: median of %d rounds)\n",
+      rounds, rounds);
   std::printf("%-52s %9s %9s %12s %12s\n", "call", "p50 us", "p99 us", "4 thr /s", "8 thr /s");
-  for (const auto& [name, call] : calls) {
-    const Latency latency = MeasureLatency(call, flags.latency_calls);
-    const double four = MeasureThroughput(call, 4, flags.seconds);
-    const double eight = MeasureThroughput(call, 8, flags.seconds);
-    std::printf("%-52s %9.0f %9.0f %12.0f %12.0f\n", name.c_str(), latency.p50_us, latency.p99_us,
-                four, eight);
-    std::fflush(stdout);
+  for (std::size_t kind = 0; kind < calls.size(); ++kind) {
+    const double four_median = median(four[kind]), eight_median = median(eight[kind]);
+    std::printf("%-52s %9.0f %9.0f %12.0f %12.0f", calls[kind].first.c_str(),
+                latencies[kind].p50_us, latencies[kind].p99_us, four_median, eight_median);
+    if (kind > 0) {
+      std::printf("   (p50 echo + %.0f us; %.0f%% / %.0f%% of echo)",
+                  latencies[kind].p50_us - latencies[0].p50_us, 100 * four_median / median(four[0]),
+                  100 * eight_median / median(eight[0]));
+    }
+    std::printf("\n");
   }
 
   // Upload: server time from the server's log line for each call.
