@@ -48,8 +48,9 @@ QueryBins PrepareQuery(const Histogram& query, HistogramMetric metric) {
   const bool reorder = metric == HistogramMetric::kChiSquare;
   for (int pass = 0; pass < (reorder ? 2 : 1); ++pass) {
     for (int b = 0; b < kBins; ++b) {
-      if (reorder && (query[b] != 0) != (pass == 0)) continue;
-      prepared.value[next] = static_cast<float>(query[b]);
+      const float value = static_cast<float>(query[b]);  // as the kernel divides by it
+      if (reorder && (value != 0) != (pass == 0)) continue;
+      prepared.value[next] = value;
       prepared.bin[next++] = b;
     }
     if (reorder && pass == 0) prepared.active = next;
