@@ -9,8 +9,9 @@
 // pages.
 //
 // Mutexes: Debian's abseil is built with deadlock detection on, so every absl::Mutex that gRPC
-// locks also updates a process-wide lock graph under a global spin lock; perf showed it at 3-4%
-// of a loaded server's CPU. The server's own locks are std:: ones and tested under sanitizers.
+// locks also updates a process-wide lock graph under a global spin lock; perf put abseil's mutex
+// code at 5% of a loaded server's CPU with it, 2.7% without. The server's own locks are std::
+// ones and tested under sanitizers.
 //
 // Call once at start-up, before other threads exist. The malloc part has no effect with another
 // C library.
