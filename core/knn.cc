@@ -275,8 +275,9 @@ absl::Status HistogramIndex::Add(std::int64_t id, const Histogram& histogram) {
 }
 
 absl::Status HistogramIndex::Remove(std::int64_t id) {
-  if (!Contains(id)) return absl::NotFoundError(absl::StrCat("histogram ", id, " not found"));
-  WriteRow(LowerBound(id), nullptr);
+  const std::optional<std::size_t> row = LiveRow(id);
+  if (!row) return absl::NotFoundError(absl::StrCat("histogram ", id, " not found"));
+  WriteRow(*row, nullptr);
   ++removed_;
   if (removed_ * 4 > ids_.size()) Compact();
   return absl::OkStatus();
@@ -297,10 +298,13 @@ void HistogramIndex::Compact() {
   removed_ = 0;
 }
 
-bool HistogramIndex::Contains(std::int64_t id) const {
+std::optional<std::size_t> HistogramIndex::LiveRow(std::int64_t id) const {
   const std::size_t row = LowerBound(id);
-  return row < ids_.size() && ids_[row] == id && !IsRemoved(row);
+  if (row == ids_.size() || ids_[row] != id || IsRemoved(row)) return std::nullopt;
+  return row;
 }
+
+bool HistogramIndex::Contains(std::int64_t id) const { return LiveRow(id).has_value(); }
 
 std::vector<Neighbor> HistogramIndex::Search(const Histogram& query, int k, HistogramMetric metric,
                                              std::optional<std::int64_t> exclude,

@@ -56,6 +56,7 @@ class HistogramIndex {
   // smaller id and the scan needs no tie test. Removed rows and the padding lanes of the last
   // block hold NaN, which compares below no distance.
   std::size_t LowerBound(std::int64_t id) const;
+  std::optional<std::size_t> LiveRow(std::int64_t id) const;  // the row of a stored id
   bool IsRemoved(std::size_t row) const;
   void WriteRow(std::size_t row, const float* bins);  // bins[b] for b < 8, or NaN when null
   void AppendRow(std::int64_t id);                    // a NaN row

@@ -48,14 +48,14 @@ absl::Status ValidateClipLabels(const ClipLabels& labels) {
 
 namespace {
 
-IndexedClipInfo InfoOf(std::int64_t clip_id, const storage::ClipMetadata& metadata,
+IndexedClipInfo InfoOf(std::int64_t clip_id, storage::ClipMetadata metadata,
                        const Histogram& histogram,
                        std::shared_ptr<const FeatureMatrix> normalised_features) {
   return {clip_id,
-          metadata.name,
-          metadata.label,
-          metadata.subject,
-          metadata.tags,
+          std::move(metadata.name),
+          std::move(metadata.label),
+          std::move(metadata.subject),
+          std::move(metadata.tags),
           histogram,
           std::move(normalised_features)};
 }
@@ -216,11 +216,8 @@ absl::Status MotionEngine::ReloadIndexLocked() {
   clips.reserve(active.clips.size());
   for (storage::IndexedClip& indexed : active.clips) {
     auto clip_features = features.find(indexed.clip.id);
-    clips.push_back({indexed.clip.id, std::move(indexed.clip.metadata.name),
-                     std::move(indexed.clip.metadata.label),
-                     std::move(indexed.clip.metadata.subject),
-                     std::move(indexed.clip.metadata.tags), indexed.histogram,
-                     clip_features == features.end() ? nullptr : clip_features->second});
+    clips.push_back(InfoOf(indexed.clip.id, std::move(indexed.clip.metadata), indexed.histogram,
+                           clip_features == features.end() ? nullptr : clip_features->second));
   }
   index_.Reset(active.codebook_version, std::move(clips));
   return absl::OkStatus();
@@ -328,8 +325,6 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
     clip.quantized = QuantizeFeatures(codebook->codebook, clip.features);
   }
   const FeatureConfig& features = codebook->codebook.features();
-  auto normalised_features =
-      std::make_shared<const FeatureMatrix>(codebook->codebook.Normalise(clip.features));
 
   storage::NewClip new_clip;
   new_clip.metadata = {labels.name, labels.subject,   labels.label, labels.tags,
@@ -356,8 +351,9 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
     stored.histogram = existing.histogram;
     return stored;
   }
-  index_.Upsert(
-      InfoOf(put.id, new_clip.metadata, clip.quantized.histogram, std::move(normalised_features)));
+  index_.Upsert(InfoOf(
+      put.id, std::move(new_clip.metadata), clip.quantized.histogram,
+      std::make_shared<const FeatureMatrix>(codebook->codebook.Normalise(new_clip.features))));
   stored.runs = std::move(clip.quantized.runs);
   stored.histogram = clip.quantized.histogram;
   return stored;
