@@ -131,7 +131,7 @@ absl::StatusOr<TokenTable> ReadTokensFile(const std::string& path,
   return TokenTable::Parse(text.str(), path);
 }
 
-grpc::Status Authorize(const grpc::ServerContext& context, const TokenTable& tokens,
+grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable& tokens,
                        Role required) {
   const auto& metadata = context.client_metadata();
   const auto header = metadata.find("authorization");

@@ -62,7 +62,8 @@ absl::StatusOr<TokenTable> ReadTokensFile(const std::string& path,
 // OK when the call's `authorization` metadata carries a token granting `required` (write
 // grants read); UNAUTHENTICATED or PERMISSION_DENIED otherwise, with a message naming the
 // problem but not the token.
-grpc::Status Authorize(const grpc::ServerContext& context, const TokenTable& tokens, Role required);
+grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable& tokens,
+                       Role required);
 
 }  // namespace motionq::server
 

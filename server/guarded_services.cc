@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 
@@ -14,8 +15,8 @@ enum class Shape { kUnary, kClipStream };
 // Runs `call` only when the caller's token grants `role` and, for a clip stream, there is room
 // for one more.
 template <typename Call>
-grpc::Status Guarded(grpc::ServerContext* context, const CallGuards& guards, Role role, Shape shape,
-                     Call call) {
+grpc::Status Guarded(grpc::ServerContextBase* context, const CallGuards& guards, Role role,
+                     Shape shape, Call call) {
   if (guards.tokens != nullptr) {
     grpc::Status status = Authorize(*context, *guards.tokens, role);
     if (!status.ok()) return status;
@@ -73,11 +74,16 @@ grpc::Status GuardedIngestService::DeleteClip(grpc::ServerContext* context,
                  [&] { return inner_.DeleteClip(context, request, response); });
 }
 
-grpc::Status GuardedQueryService::SearchById(grpc::ServerContext* context,
-                                             const v1::SearchByIdRequest* request,
-                                             v1::SearchResponse* response) {
-  return Guarded(context, guards_, Role::kRead, Shape::kUnary,
-                 [&] { return inner_.SearchById(context, request, response); });
+grpc::ServerUnaryReactor* GuardedQueryService::SearchById(grpc::CallbackServerContext* context,
+                                                          const v1::SearchByIdRequest* request,
+                                                          v1::SearchResponse* response) {
+  // The checks alone: on the callback path the implementation finishes the call itself.
+  grpc::Status admitted =
+      Guarded(context, guards_, Role::kRead, Shape::kUnary, [] { return grpc::Status::OK; });
+  if (admitted.ok()) return inner_.SearchById(context, request, response);
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(std::move(admitted));
+  return reactor;
 }
 
 grpc::Status GuardedQueryService::SearchByExample(

@@ -24,6 +24,7 @@
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
 #include "server/auth.h"
+#include "server/query_service.h"
 #include "server/upload_admission.h"
 
 namespace motionq::server {
@@ -58,19 +59,20 @@ class GuardedIngestService final : public v1::IngestService::Service {
   const CallGuards guards_;
 };
 
-class GuardedQueryService final : public v1::QueryService::Service {
+class GuardedQueryService final : public QueryServiceBase {
  public:
-  GuardedQueryService(v1::QueryService::Service* inner, CallGuards guards)
+  GuardedQueryService(QueryServiceBase* inner, CallGuards guards)
       : inner_(*inner), guards_(guards) {}
 
-  grpc::Status SearchById(grpc::ServerContext* context, const v1::SearchByIdRequest* request,
-                          v1::SearchResponse* response) override;
+  grpc::ServerUnaryReactor* SearchById(grpc::CallbackServerContext* context,
+                                       const v1::SearchByIdRequest* request,
+                                       v1::SearchResponse* response) override;
   grpc::Status SearchByExample(grpc::ServerContext* context,
                                grpc::ServerReader<v1::SearchByExampleRequest>* stream,
                                v1::SearchResponse* response) override;
 
  private:
-  v1::QueryService::Service& inner_;
+  QueryServiceBase& inner_;
   const CallGuards guards_;
 };
 
@@ -92,7 +94,7 @@ class GuardedAdminService final : public v1::AdminService::Service {
 // The three front ends over the three implementations, registered together.
 class GuardedServices {
  public:
-  GuardedServices(v1::IngestService::Service* ingest, v1::QueryService::Service* query,
+  GuardedServices(v1::IngestService::Service* ingest, QueryServiceBase* query,
                   v1::AdminService::Service* admin, CallGuards guards)
       : ingest_(ingest, guards), query_(query, guards), admin_(admin, guards) {}
 

@@ -6,15 +6,26 @@
 
 namespace motionq::server {
 
-grpc::Status QueryServiceImpl::SearchById(grpc::ServerContext* context,
-                                          const v1::SearchByIdRequest* request,
-                                          v1::SearchResponse* response) {
-  auto params = SearchParamsFromProto(request->options());
+namespace {
+
+grpc::Status SearchById(MotionEngine& engine, const v1::SearchByIdRequest& request,
+                        v1::SearchResponse* response) {
+  auto params = SearchParamsFromProto(request.options());
   if (!params.ok()) return ToGrpcStatus(params.status());
-  auto result = engine_.SearchById(request->clip_id(), *params);
+  auto result = engine.SearchById(request.clip_id(), *params);
   if (!result.ok()) return ToGrpcStatus(result.status());
   ToProto(*result, *params, response);
   return grpc::Status::OK;
+}
+
+}  // namespace
+
+grpc::ServerUnaryReactor* QueryServiceImpl::SearchById(grpc::CallbackServerContext* context,
+                                                       const v1::SearchByIdRequest* request,
+                                                       v1::SearchResponse* response) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(server::SearchById(engine_, *request, response));
+  return reactor;
 }
 
 grpc::Status QueryServiceImpl::SearchByExample(

@@ -1,5 +1,10 @@
 // motionq.v1.QueryService over a MotionEngine: request validation and proto conversion only.
 //
+// SearchById reads only memory (the engine's index), so it runs on gRPC's callback path, in the
+// thread that read the request, as the health check does; the sync path would hand each call to
+// a pool thread, which on a 2-core machine cost about as much again as the search itself.
+// SearchByExample reads a client stream and quantizes it, so it keeps the sync pool.
+//
 // Thread safety: as IngestServiceImpl. The engine must outlive the service.
 #ifndef MOTIONQ_SERVER_QUERY_SERVICE_H_
 #define MOTIONQ_SERVER_QUERY_SERVICE_H_
@@ -9,12 +14,16 @@
 
 namespace motionq::server {
 
-class QueryServiceImpl final : public v1::QueryService::Service {
+// The method shapes every QueryService front end shares.
+using QueryServiceBase = v1::QueryService::WithCallbackMethod_SearchById<v1::QueryService::Service>;
+
+class QueryServiceImpl final : public QueryServiceBase {
  public:
   explicit QueryServiceImpl(MotionEngine* engine) : engine_(*engine) {}
 
-  grpc::Status SearchById(grpc::ServerContext* context, const v1::SearchByIdRequest* request,
-                          v1::SearchResponse* response) override;
+  grpc::ServerUnaryReactor* SearchById(grpc::CallbackServerContext* context,
+                                       const v1::SearchByIdRequest* request,
+                                       v1::SearchResponse* response) override;
   grpc::Status SearchByExample(grpc::ServerContext* context,
                                grpc::ServerReader<v1::SearchByExampleRequest>* stream,
                                v1::SearchResponse* response) override;
