@@ -16,7 +16,9 @@
 //               re-ranking of the histogram candidates; random query ids. Measured in blocks
 //               of calls, the kinds taking turns (one block per kind per round).
 //   throughput  4 and 8 client threads, calls per second of the same three, in rounds of about
-//               a second (--seconds rounds, kinds taking turns); the median round.
+//               a second (--seconds rounds, kinds taking turns); the median round. Beside it the
+//               process CPU time per call at 8 threads (server and clients together): steadier
+//               than calls per second on a VM whose idle and stolen time vary between runs.
 //   upload      UploadClip of a 10,000-frame clip (07_01.amc's frames looped and renumbered):
 //               server time from the server's own per-RPC log line, and client round trip;
 //               median of 5 uploads.
@@ -35,6 +37,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -188,12 +191,26 @@ std::vector<Latency> MeasureLatencies(const std::vector<Call>& kinds, int calls,
   return latencies;
 }
 
-double MeasureThroughput(const Call& call, int threads, double seconds) {
+struct Throughput {
+  double calls_per_second = 0;
+  // CPU time of this whole process (server and client threads) per call: what a call costs on
+  // the shared cores, idle time and the VM's stolen time excluded.
+  double cpu_us_per_call = 0;
+};
+
+double ProcessCpuSeconds() {
+  timespec now;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+Throughput MeasureThroughput(const Call& call, int threads, double seconds) {
   std::atomic<long> done{0};
   std::atomic<bool> failed{false};
   const auto end = Clock::now() + std::chrono::duration<double>(seconds);
   std::vector<std::thread> workers;
   const auto start = Clock::now();
+  const double start_cpu = ProcessCpuSeconds();
   for (int t = 0; t < threads; ++t) {
     workers.emplace_back([&, t] {
       std::mt19937 random(100 + t);
@@ -210,7 +227,9 @@ double MeasureThroughput(const Call& call, int threads, double seconds) {
     std::fprintf(stderr, "a call failed under load\n");
     std::exit(1);
   }
-  return done / std::chrono::duration<double>(Clock::now() - start).count();
+  const double calls = static_cast<double>(done);
+  return {calls / std::chrono::duration<double>(Clock::now() - start).count(),
+          (ProcessCpuSeconds() - start_cpu) * 1e6 / calls};
 }
 
 // 07_01.amc's header, then `frames` frames cycling through its own, renumbered from 1.
@@ -328,11 +347,14 @@ int Run(const Flags& flags) {
   std::vector<Call> kinds;
   for (const auto& [name, call] : calls) kinds.push_back(call);
   const std::vector<Latency> latencies = MeasureLatencies(kinds, flags.latency_calls, rounds);
-  std::vector<std::vector<double>> four(calls.size()), eight(calls.size());
+  std::vector<std::vector<double>> four(calls.size()), eight(calls.size()), cpu(calls.size());
   for (int round = 0; round < rounds; ++round) {
     for (std::size_t kind = 0; kind < calls.size(); ++kind) {
-      four[kind].push_back(MeasureThroughput(kinds[kind], 4, flags.seconds / rounds));
-      eight[kind].push_back(MeasureThroughput(kinds[kind], 8, flags.seconds / rounds));
+      four[kind].push_back(
+          MeasureThroughput(kinds[kind], 4, flags.seconds / rounds).calls_per_second);
+      const Throughput at_eight = MeasureThroughput(kinds[kind], 8, flags.seconds / rounds);
+      eight[kind].push_back(at_eight.calls_per_second);
+      cpu[kind].push_back(at_eight.cpu_us_per_call);
     }
   }
   const auto median = [](std::vector<double> values) {
@@ -342,11 +364,13 @@ int Run(const Flags& flags) {
   std::printf(
       "\nover gRPC, loopback (latency in %d blocks per kind; throughput: median of %d rounds)\n",
       rounds, rounds);
-  std::printf("%-52s %9s %9s %12s %12s\n", "call", "p50 us", "p99 us", "4 thr /s", "8 thr /s");
+  std::printf("%-52s %9s %9s %12s %12s %12s\n", "call", "p50 us", "p99 us", "4 thr /s", "8 thr /s",
+              "cpu us/call");
   for (std::size_t kind = 0; kind < calls.size(); ++kind) {
     const double four_median = median(four[kind]), eight_median = median(eight[kind]);
-    std::printf("%-52s %9.0f %9.0f %12.0f %12.0f", calls[kind].first.c_str(),
-                latencies[kind].p50_us, latencies[kind].p99_us, four_median, eight_median);
+    std::printf("%-52s %9.0f %9.0f %12.0f %12.0f %12.0f", calls[kind].first.c_str(),
+                latencies[kind].p50_us, latencies[kind].p99_us, four_median, eight_median,
+                median(cpu[kind]));
     if (kind > 0) {
       std::printf("   (p50 echo + %.0f us; %.0f%% / %.0f%% of echo)",
                   latencies[kind].p50_us - latencies[0].p50_us, 100 * four_median / median(four[0]),

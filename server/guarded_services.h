@@ -24,6 +24,7 @@
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
 #include "server/auth.h"
+#include "server/internal/arena_message_allocator.h"
 #include "server/query_service.h"
 #include "server/upload_admission.h"
 
@@ -59,10 +60,13 @@ class GuardedIngestService final : public v1::IngestService::Service {
   const CallGuards guards_;
 };
 
+// Being the registered service, it also gives SearchById its per-call arena.
 class GuardedQueryService final : public QueryServiceBase {
  public:
   GuardedQueryService(QueryServiceBase* inner, CallGuards guards)
-      : inner_(*inner), guards_(guards) {}
+      : inner_(*inner), guards_(guards) {
+    SetMessageAllocatorFor_SearchById(&search_by_id_messages_);
+  }
 
   grpc::ServerUnaryReactor* SearchById(grpc::CallbackServerContext* context,
                                        const v1::SearchByIdRequest* request,
@@ -74,6 +78,7 @@ class GuardedQueryService final : public QueryServiceBase {
  private:
   QueryServiceBase& inner_;
   const CallGuards guards_;
+  internal::ArenaMessageAllocator<v1::SearchByIdRequest, v1::SearchResponse> search_by_id_messages_;
 };
 
 class GuardedAdminService final : public v1::AdminService::Service {
