@@ -226,6 +226,34 @@ TEST_F(ServerTest, SearchFiltersAndIncludeSelf) {
   for (const v1::SearchHit& hit : response.hits()) EXPECT_EQ(hit.label(), "run");
 }
 
+// More hits than fit in the first block of SearchById's per-call arena: the response grows
+// past it and arrives whole.
+TEST_F(ServerTest, LargeSearchResponsesArriveWhole) {
+  const std::string amc = ReadTestData("09_01.amc");
+  const std::int64_t skeleton = RegisterSkeleton("09.asf");
+  constexpr int kCopies = 60;
+  std::vector<std::int64_t> ids;
+  for (int i = 0; i < kCopies; ++i) {
+    v1::UploadClipResponse response;
+    const grpc::Status status =
+        UploadClip(server_.ingest(), ClipMetadataFor("run_" + std::to_string(i), skeleton, "run"),
+                   amc, &response);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+    ids.push_back(response.clip_id());
+  }
+  for (v1::Rerank rerank : {v1::RERANK_NONE, v1::RERANK_UNSPECIFIED}) {
+    const v1::SearchResponse response = SearchById(ids[0], 100, rerank);
+    ASSERT_EQ(response.hits_size(), kCopies - 1);
+    for (int i = 0; i < response.hits_size(); ++i) {
+      const v1::SearchHit& hit = response.hits(i);
+      EXPECT_EQ(hit.clip_id(), ids[i + 1]) << "equal distances come by increasing id";
+      EXPECT_EQ(hit.name(), "run_" + std::to_string(i + 1));
+      EXPECT_EQ(hit.distance(), 0.0);  // the same motion under another name
+      EXPECT_EQ(hit.histogram().bins_size(), 8);
+    }
+  }
+}
+
 TEST_F(ServerTest, ListGetAndDelete) {
   const auto ids = UploadSamples();
   std::vector<std::int64_t> listed;
