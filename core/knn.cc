@@ -19,9 +19,8 @@ constexpr int kLanes = HistogramIndex::kBlockRows;
 //
 // Lanes holds one bin of kLanes clips (GCC vector extension: whole-register arithmetic on any
 // x86-64, AVX2 where available through the target clones below).
-// The helpers below pass vectors by value but are always inlined, so GCC's note that AVX changes
-// the calling convention of such functions never applies.
-#pragma GCC diagnostic ignored "-Wpsabi"
+// The helpers below pass vectors by value but are always inlined, so GCC's -Wpsabi notes on
+// the calling convention of such functions never apply (switched off in CMakeLists.txt).
 using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 using LaneBits = std::int32_t __attribute__((vector_size(kLanes * sizeof(float))));
 
