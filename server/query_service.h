@@ -1,9 +1,10 @@
 // motionq.v1.QueryService over a MotionEngine: request validation and proto conversion only.
 //
 // SearchById reads only memory (the engine's index), so it runs on gRPC's callback path, in the
-// thread that read the request, as the health check does; the sync path would hand each call to
-// a pool thread, which on a 2-core machine cost about as much again as the search itself.
-// SearchByExample reads a client stream and quantizes it, so it keeps the sync pool.
+// thread that read the request, as the health check does, instead of being handed to a thread
+// of the sync pool (a wake-up per call). It holds that thread for the search: tens of
+// microseconds for a usual top_k. SearchByExample reads a client stream and quantizes it, so it
+// keeps the sync pool.
 //
 // Thread safety: as IngestServiceImpl. The engine must outlive the service.
 #ifndef MOTIONQ_SERVER_QUERY_SERVICE_H_
