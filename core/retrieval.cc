@@ -27,12 +27,14 @@ absl::StatusOr<Rerank> ParseRerank(std::string_view name) {
                                                  "' (expected none, dtw-features or dtw-symbols)"));
 }
 
-std::vector<Neighbor> RerankByDtw(std::span<const Neighbor> candidates,
-                                  const CandidateDtw& dtw_distance, int k, const DtwOptions& dtw) {
-  std::vector<Neighbor> scored;
+std::vector<RescoredCandidate> RerankByDtw(std::span<const Neighbor> candidates,
+                                           const CandidateDtw& dtw_distance, int k,
+                                           const DtwOptions& dtw) {
+  std::vector<RescoredCandidate> scored;
   if (k <= 0) return scored;
-  auto before = [](const Neighbor& a, const Neighbor& b) {
-    return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);
+  auto before = [candidates](const RescoredCandidate& a, const RescoredCandidate& b) {
+    return a.distance < b.distance ||
+           (a.distance == b.distance && candidates[a.candidate].id < candidates[b.candidate].id);
   };
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     DtwOptions options = dtw;
@@ -40,7 +42,7 @@ std::vector<Neighbor> RerankByDtw(std::span<const Neighbor> candidates,
     if (static_cast<int>(scored.size()) >= k) {
       options.abandon_above = std::min(options.abandon_above, scored[k - 1].distance);
     }
-    const Neighbor scored_candidate{candidates[i].id, dtw_distance(i, options)};
+    const RescoredCandidate scored_candidate{i, dtw_distance(i, options)};
     scored.insert(std::upper_bound(scored.begin(), scored.end(), scored_candidate, before),
                   scored_candidate);
   }
@@ -70,7 +72,11 @@ std::vector<Neighbor> RetrievalIndex::Search(const RetrievalItem& query, int k,
     return options.rerank == Rerank::kDtwSymbols ? DtwDistance(query.symbols, item.symbols, dtw)
                                                  : DtwDistance(query.features, item.features, dtw);
   };
-  return RerankByDtw(candidates, dtw_distance, k, options.dtw);
+  std::vector<Neighbor> neighbors;
+  for (const RescoredCandidate& rescored : RerankByDtw(candidates, dtw_distance, k, options.dtw)) {
+    neighbors.push_back({candidates[rescored.candidate].id, rescored.distance});
+  }
+  return neighbors;
 }
 
 }  // namespace motionq

@@ -49,10 +49,15 @@ struct RetrievalItem {
 
 // Re-scores candidates[i] by dtw_distance(i, options), a DTW distance under `options`: `dtw`
 // with abandon_above lowered to the k-th best so far (an abandoned candidate scores +infinity).
-// Returns the k best, sorted by (distance, id).
+// Returns the k best, sorted by (distance, candidate id), each by its index in `candidates`.
 using CandidateDtw = std::function<double(std::size_t candidate, const DtwOptions& options)>;
-std::vector<Neighbor> RerankByDtw(std::span<const Neighbor> candidates,
-                                  const CandidateDtw& dtw_distance, int k, const DtwOptions& dtw);
+struct RescoredCandidate {
+  std::size_t candidate = 0;  // index into the candidates given
+  double distance = 0;        // its DTW distance
+};
+std::vector<RescoredCandidate> RerankByDtw(std::span<const Neighbor> candidates,
+                                           const CandidateDtw& dtw_distance, int k,
+                                           const DtwOptions& dtw);
 
 class RetrievalIndex {
  public:

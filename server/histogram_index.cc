@@ -37,7 +37,7 @@ void SharedHistogramIndex::Reset(std::int64_t codebook_version,
 
 void SharedHistogramIndex::UpsertLocked(IndexedClipInfo clip) {
   const std::int64_t id = clip.clip_id;
-  if (histograms_.Contains(id)) histograms_.Remove(id).IgnoreError();  // replaced just below
+  histograms_.Remove(id).IgnoreError();               // NotFound for a new clip: nothing to replace
   histograms_.Add(id, clip.histogram).IgnoreError();  // finite (quantized), and absent now
   clips_.insert_or_assign(id, std::make_shared<const IndexedClipInfo>(std::move(clip)));
 }

@@ -501,11 +501,10 @@ absl::StatusOr<SearchResult> MotionEngine::Search(
     return query_features ? DtwDistance(*query_features, *hit_of[candidate]->clip->features, dtw)
                           : std::numeric_limits<double>::infinity();
   };
-  for (const Neighbor& neighbor : RerankByDtw(rescored, dtw_distance, params.k, kRerankDtw)) {
-    const auto at = std::find_if(rescored.begin(), rescored.end(),
-                                 [&](const Neighbor& n) { return n.id == neighbor.id; });
-    IndexHit& candidate = *hit_of[at - rescored.begin()];
-    result.hits.push_back({std::move(candidate.clip), neighbor.distance, candidate.distance});
+  for (const RescoredCandidate& reranked :
+       RerankByDtw(rescored, dtw_distance, params.k, kRerankDtw)) {
+    IndexHit& candidate = *hit_of[reranked.candidate];
+    result.hits.push_back({std::move(candidate.clip), reranked.distance, candidate.distance});
   }
   result.query_runs = std::move(query_runs);
   return result;

@@ -8,8 +8,8 @@ namespace motionq::server {
 
 namespace {
 
-grpc::Status SearchById(MotionEngine& engine, const v1::SearchByIdRequest& request,
-                        v1::SearchResponse* response) {
+grpc::Status AnswerSearchById(MotionEngine& engine, const v1::SearchByIdRequest& request,
+                              v1::SearchResponse* response) {
   auto params = SearchParamsFromProto(request.options());
   if (!params.ok()) return ToGrpcStatus(params.status());
   auto result = engine.SearchById(request.clip_id(), *params);
@@ -24,7 +24,7 @@ grpc::ServerUnaryReactor* QueryServiceImpl::SearchById(grpc::CallbackServerConte
                                                        const v1::SearchByIdRequest* request,
                                                        v1::SearchResponse* response) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  reactor->Finish(server::SearchById(engine_, *request, response));
+  reactor->Finish(AnswerSearchById(engine_, *request, response));
   return reactor;
 }
 
