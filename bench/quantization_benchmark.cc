@@ -82,12 +82,17 @@ Histogram FineHistogram(std::mt19937_64& rng) {
   return h;
 }
 
-// Arguments: clips, metric, coarse (0: uniform random bins, 1: CoarseHistogram). Queries are
-// stored histograms, as SearchById's are.
+// Arguments: clips, metric, coarse (0: uniform random bins, 1: CoarseHistogram), scan kernel.
+// Queries are stored histograms, as SearchById's are.
 void BM_HistogramKnn(benchmark::State& state) {
+  const auto kernel = static_cast<ScanKernel>(state.range(3));
+  if (!IsSupported(kernel)) {
+    state.SkipWithError("scan kernel not supported by this CPU");
+    return;
+  }
   std::mt19937_64 rng(1);
   const auto histogram = state.range(2) ? CoarseHistogram : FineHistogram;
-  HistogramIndex index;
+  HistogramIndex index(kernel);
   std::vector<Histogram> stored;
   for (int i = 0; i < state.range(0); ++i) {
     stored.push_back(histogram(rng));
@@ -100,16 +105,23 @@ void BM_HistogramKnn(benchmark::State& state) {
     query = (query + 7919) % stored.size();
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
-  state.SetLabel(std::string(HistogramMetricName(metric)) + (state.range(2) ? " coarse" : ""));
+  state.SetLabel(std::string(HistogramMetricName(metric)) + (state.range(2) ? " coarse " : " ") +
+                 std::string(ScanKernelName(kernel)));
 }
-BENCHMARK(BM_HistogramKnn)
-    ->Args({100000, 0, 0})
-    ->Args({100000, 1, 0})
-    ->Args({100000, 2, 0})
-    ->Args({100000, 3, 0})
-    ->Args({100000, 0, 1})
-    ->Args({100000, 2, 1})
-    ->Unit(benchmark::kMicrosecond);
+// Every metric on the kernel this CPU runs fastest; chi-square (the default) on every kernel.
+void KnnArguments(benchmark::internal::Benchmark* benchmark) {
+  const auto fastest = static_cast<std::int64_t>(FastestScanKernel());
+  for (int metric = 0; metric < 4; ++metric) benchmark->Args({100000, metric, 0, fastest});
+  benchmark->Args({100000, 0, 1, fastest});
+  for (ScanKernel kernel : {ScanKernel::kAvx512, ScanKernel::kAvx2, ScanKernel::kBaseline}) {
+    if (!IsSupported(kernel)) continue;
+    for (int coarse = 0; coarse < 2; ++coarse) {
+      if (kernel == FastestScanKernel() && coarse == 0) continue;  // listed above
+      benchmark->Args({100000, 2, coarse, static_cast<std::int64_t>(kernel)});
+    }
+  }
+}
+BENCHMARK(BM_HistogramKnn)->Apply(KnnArguments)->Unit(benchmark::kMicrosecond);
 
 void BM_DtwFeatures(benchmark::State& state) {
   std::mt19937_64 rng(2);

@@ -12,25 +12,39 @@ namespace motionq {
 namespace {
 
 constexpr int kBins = kSymbolCount;
-constexpr int kLanes = HistogramIndex::kBlockRows;
+constexpr int kBlockRows = HistogramIndex::kBlockRows;
 
 // Distances are computed in single precision over the float store. L2 is kept squared during
 // the scan (same order) and rooted for the results.
 //
-// Lanes holds one bin of kLanes clips (GCC vector extension: whole-register arithmetic on any
-// x86-64, AVX2 where available through the target clones below).
+// Lanes<kWidth> holds one bin of kWidth clips (GCC vector extension), one register of the
+// instruction set a kernel is compiled for; a block of kBlockRows clips is read kWidth at a time.
+// Each clip's distance is the same float operations in the same order whatever the width, and
+// knn.cc is compiled without FMA contraction, so every kernel returns the same bits.
 // The helpers below pass vectors by value but are always inlined, so GCC's -Wpsabi notes on
 // the calling convention of such functions never apply (switched off in CMakeLists.txt).
-using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
-using LaneBits = std::int32_t __attribute__((vector_size(kLanes * sizeof(float))));
+template <int kWidth>
+struct VectorTypes {  // (an alias template would drop the vector attribute)
+  typedef float Lanes __attribute__((vector_size(kWidth * sizeof(float))));
+  typedef std::int32_t Bits __attribute__((vector_size(kWidth * sizeof(float))));
+};
+template <int kWidth>
+using Lanes = typename VectorTypes<kWidth>::Lanes;
+template <int kWidth>
+using LaneBits = typename VectorTypes<kWidth>::Bits;
+static_assert(sizeof(Lanes<16>) == 64 && sizeof(LaneBits<4>) == 16);
 
 // Branch-free lane-wise helpers: bit operations, which every vector unit has.
-[[gnu::always_inline]] inline Lanes Select(LaneBits mask, Lanes a, Lanes b) {
+template <int kWidth>
+[[gnu::always_inline]] inline Lanes<kWidth> Select(LaneBits<kWidth> mask, Lanes<kWidth> a,
+                                                   Lanes<kWidth> b) {
+  using Bits = LaneBits<kWidth>;
   return __builtin_bit_cast(
-      Lanes, (__builtin_bit_cast(LaneBits, a) & mask) | (__builtin_bit_cast(LaneBits, b) & ~mask));
+      Lanes<kWidth>, (__builtin_bit_cast(Bits, a) & mask) | (__builtin_bit_cast(Bits, b) & ~mask));
 }
-[[gnu::always_inline]] inline Lanes Abs(Lanes a) {
-  return __builtin_bit_cast(Lanes, __builtin_bit_cast(LaneBits, a) & 0x7fffffff);
+template <int kWidth>
+[[gnu::always_inline]] inline Lanes<kWidth> Abs(Lanes<kWidth> a) {
+  return __builtin_bit_cast(Lanes<kWidth>, __builtin_bit_cast(LaneBits<kWidth>, a) & 0x7fffffff);
 }
 
 // The query as the kernels read it. Chi-square visits the bins where the query is non-zero first
@@ -57,49 +71,52 @@ QueryBins PrepareQuery(const Histogram& query, HistogramMetric metric) {
   return prepared;
 }
 
-[[gnu::always_inline]] inline Lanes Load(const float* at) {
-  Lanes x;
+template <int kWidth>
+[[gnu::always_inline]] inline Lanes<kWidth> Load(const float* at) {
+  Lanes<kWidth> x;
   std::memcpy(&x, at, sizeof x);
   return x;
 }
 
-// Distances of the kLanes clips of a bin-major block (bin b of lane l at block[b * kLanes + l]);
-// query value i (broadcast) belongs to the bin at offset[i] = bin * kLanes. Loops are unrolled,
-// so that `total` stays in a register.
-template <HistogramMetric kMetric, int kActive>
-[[gnu::always_inline]] inline Lanes BlockDistances(const float* block, const Lanes* query,
-                                                   const int* offset) {
-  Lanes total = {};
+// Distances of kWidth clips of a bin-major block (bin b of clip l at lanes[b * kBlockRows + l]);
+// query value i (broadcast) belongs to the bin at offset[i] = bin * kBlockRows. Loops are
+// unrolled, so that `total` stays in a register.
+template <HistogramMetric kMetric, int kActive, int kWidth>
+[[gnu::always_inline]] inline Lanes<kWidth> BlockDistances(const float* lanes,
+                                                           const Lanes<kWidth>* query,
+                                                           const int* offset) {
+  using V = Lanes<kWidth>;
+  V total = {};
   if constexpr (kMetric == HistogramMetric::kChiSquare) {
     // Where the query is q > 0 the sum x + q is positive (bins are non-negative); two such bins
     // share a division, a/b + c/d = (ad + cb) / bd, as the divisions bound the scan.
 #pragma GCC unroll 4
     for (int i = 0; i + 1 < kActive; i += 2) {
-      const Lanes x0 = Load(block + offset[i]), x1 = Load(block + offset[i + 1]);
-      const Lanes d0 = x0 - query[i], d1 = x1 - query[i + 1];
-      const Lanes s0 = x0 + query[i], s1 = x1 + query[i + 1];
+      const V x0 = Load<kWidth>(lanes + offset[i]), x1 = Load<kWidth>(lanes + offset[i + 1]);
+      const V d0 = x0 - query[i], d1 = x1 - query[i + 1];
+      const V s0 = x0 + query[i], s1 = x1 + query[i + 1];
       total += (d0 * d0 * s1 + d1 * d1 * s0) / (s0 * s1);
     }
     if constexpr (kActive % 2 == 1) {
-      const Lanes x = Load(block + offset[kActive - 1]);
-      const Lanes d = x - query[kActive - 1];
+      const V x = Load<kWidth>(lanes + offset[kActive - 1]);
+      const V d = x - query[kActive - 1];
       total += d * d / (x + query[kActive - 1]);
     }
     // Where the query is 0, (x - 0)^2 / (x + 0) is x (and 0 for x = 0).
 #pragma GCC unroll 8
-    for (int i = kActive; i < kBins; ++i) total += Load(block + offset[i]);
+    for (int i = kActive; i < kBins; ++i) total += Load<kWidth>(lanes + offset[i]);
     return total;
   }
 #pragma GCC unroll 8
   for (int i = 0; i < kBins; ++i) {
-    const Lanes x = Load(block + offset[i]);
-    const Lanes diff = x - query[i];
+    const V x = Load<kWidth>(lanes + offset[i]);
+    const V diff = x - query[i];
     if constexpr (kMetric == HistogramMetric::kL1) {
-      total += Abs(diff);
+      total += Abs<kWidth>(diff);
     } else if constexpr (kMetric == HistogramMetric::kL2) {
       total += diff * diff;
     } else {
-      total += Select(query[i] < x, query[i], x);  // min(x, q), and NaN for a NaN x
+      total += Select<kWidth>(query[i] < x, query[i], x);  // min(x, q), and NaN for a NaN x
     }
   }
   if constexpr (kMetric == HistogramMetric::kIntersection) total = 1.0f - total;
@@ -162,7 +179,8 @@ class NearestSelector {
   float worst_ = std::numeric_limits<float>::infinity();  // the k-th best once full
 };
 
-[[gnu::always_inline]] inline bool AnyLane(LaneBits mask) {
+template <int kWidth>
+[[gnu::always_inline]] inline bool AnyLane(LaneBits<kWidth> mask) {
   std::uint64_t words[sizeof mask / sizeof(std::uint64_t)];
   std::memcpy(words, &mask, sizeof mask);
   std::uint64_t any = 0;
@@ -170,57 +188,113 @@ class NearestSelector {
   return any != 0;
 }
 
-template <HistogramMetric kMetric, int kActive = kBins>
+template <HistogramMetric kMetric, int kWidth, int kActive = kBins>
 [[gnu::always_inline]] inline void ScanBlocks(const float* blocks, const std::int64_t* ids,
                                               std::size_t rows, const QueryBins& prepared,
                                               NearestSelector& selector) {
-  Lanes query[kBins];
+  static_assert(kBlockRows % kWidth == 0);
+  Lanes<kWidth> query[kBins];
   int offset[kBins];
   for (int i = 0; i < kBins; ++i) {
-    query[i] = Lanes{} + prepared.value[i];
-    offset[i] = prepared.bin[i] * kLanes;
+    query[i] = Lanes<kWidth>{} + prepared.value[i];
+    offset[i] = prepared.bin[i] * kBlockRows;
   }
-  for (std::size_t first = 0; first < rows; first += kLanes) {
-    const Lanes d = BlockDistances<kMetric, kActive>(blocks + first * kBins, query, offset);
-    if (!AnyLane(d < selector.threshold())) continue;
-    float distances[kLanes];
+  for (std::size_t first = 0; first < rows; first += kWidth) {
+    const float* lanes = blocks + first / kBlockRows * (kBlockRows * kBins) + first % kBlockRows;
+    const Lanes<kWidth> d = BlockDistances<kMetric, kActive, kWidth>(lanes, query, offset);
+    if (!AnyLane<kWidth>(d < selector.threshold())) continue;
+    float distances[kWidth];
     std::memcpy(distances, &d, sizeof d);
-    selector.OfferBlock(distances, ids + first, std::min<std::size_t>(kLanes, rows - first));
+    selector.OfferBlock(distances, ids + first, std::min<std::size_t>(kWidth, rows - first));
   }
 }
 
 // One chi-square kernel per count of non-zero query bins.
-template <int... kActive>
+template <int kWidth, int... kActive>
 [[gnu::always_inline]] inline void ScanChiSquare(const float* blocks, const std::int64_t* ids,
                                                  std::size_t rows, const QueryBins& query,
                                                  NearestSelector& selector,
                                                  std::integer_sequence<int, kActive...>) {
-  (void)((query.active == kActive &&
-          (ScanBlocks<HistogramMetric::kChiSquare, kActive>(blocks, ids, rows, query, selector),
-           true)) ||
+  (void)((query.active == kActive && (ScanBlocks<HistogramMetric::kChiSquare, kWidth, kActive>(
+                                          blocks, ids, rows, query, selector),
+                                      true)) ||
          ...);
 }
 
-// Offers every row's distance to `selector`; compiled for AVX2 as well, chosen at run time.
-__attribute__((target_clones("avx2", "default"))) void Scan(
-    HistogramMetric metric, const float* blocks, const std::int64_t* ids, std::size_t rows,
-    const QueryBins& query, NearestSelector& selector) {
+// Offers every row's distance to `selector`, kWidth clips per vector operation.
+template <int kWidth>
+[[gnu::always_inline]] inline void ScanAll(HistogramMetric metric, const float* blocks,
+                                           const std::int64_t* ids, std::size_t rows,
+                                           const QueryBins& query, NearestSelector& selector) {
   switch (metric) {
     case HistogramMetric::kL1:
-      return ScanBlocks<HistogramMetric::kL1>(blocks, ids, rows, query, selector);
+      return ScanBlocks<HistogramMetric::kL1, kWidth>(blocks, ids, rows, query, selector);
     case HistogramMetric::kL2:
-      return ScanBlocks<HistogramMetric::kL2>(blocks, ids, rows, query, selector);
+      return ScanBlocks<HistogramMetric::kL2, kWidth>(blocks, ids, rows, query, selector);
     case HistogramMetric::kChiSquare:
-      return ScanChiSquare(blocks, ids, rows, query, selector,
-                           std::make_integer_sequence<int, kBins + 1>());
+      return ScanChiSquare<kWidth>(blocks, ids, rows, query, selector,
+                                   std::make_integer_sequence<int, kBins + 1>());
     case HistogramMetric::kIntersection:
-      return ScanBlocks<HistogramMetric::kIntersection>(blocks, ids, rows, query, selector);
+      return ScanBlocks<HistogramMetric::kIntersection, kWidth>(blocks, ids, rows, query, selector);
   }
+}
+
+// The kernels, one per instruction set. GCC's vector extension lowers a vector wider than the
+// target's registers poorly (16 lanes on AVX2 ran 4x slower than 8), so each kernel uses its
+// own register width rather than target_clones of one width.
+[[gnu::target("avx512f")]] void ScanAvx512(HistogramMetric metric, const float* blocks,
+                                           const std::int64_t* ids, std::size_t rows,
+                                           const QueryBins& query, NearestSelector& selector) {
+  ScanAll<16>(metric, blocks, ids, rows, query, selector);
+}
+[[gnu::target("avx2")]] void ScanAvx2(HistogramMetric metric, const float* blocks,
+                                      const std::int64_t* ids, std::size_t rows,
+                                      const QueryBins& query, NearestSelector& selector) {
+  ScanAll<8>(metric, blocks, ids, rows, query, selector);
+}
+void ScanBaseline(HistogramMetric metric, const float* blocks, const std::int64_t* ids,
+                  std::size_t rows, const QueryBins& query, NearestSelector& selector) {
+  ScanAll<4>(metric, blocks, ids, rows, query, selector);
 }
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 }  // namespace
+
+std::string_view ScanKernelName(ScanKernel kernel) {
+  switch (kernel) {
+    case ScanKernel::kBaseline:
+      return "baseline";
+    case ScanKernel::kAvx2:
+      return "avx2";
+    case ScanKernel::kAvx512:
+      return "avx512";
+  }
+  return "unknown";
+}
+
+bool IsSupported(ScanKernel kernel) {
+  __builtin_cpu_init();  // in case this runs before the constructors that initialise it
+  switch (kernel) {
+    case ScanKernel::kBaseline:
+      return true;
+    case ScanKernel::kAvx2:
+      return __builtin_cpu_supports("avx2");
+    case ScanKernel::kAvx512:
+      return __builtin_cpu_supports("avx512f");
+  }
+  return false;
+}
+
+ScanKernel FastestScanKernel() {
+  for (ScanKernel kernel : {ScanKernel::kAvx512, ScanKernel::kAvx2}) {
+    if (IsSupported(kernel)) return kernel;
+  }
+  return ScanKernel::kBaseline;
+}
+
+HistogramIndex::HistogramIndex(ScanKernel kernel)
+    : kernel_(IsSupported(kernel) ? kernel : ScanKernel::kBaseline) {}
 
 std::size_t HistogramIndex::LowerBound(std::int64_t id) const {
   return static_cast<std::size_t>(std::lower_bound(ids_.begin(), ids_.end(), id) - ids_.begin());
@@ -310,7 +384,18 @@ std::vector<Neighbor> HistogramIndex::Search(const Histogram& query, int k, Hist
                                              const std::function<bool(std::int64_t)>& admit) const {
   if (k <= 0 || size() == 0) return {};
   NearestSelector selector(k, exclude, admit);
-  Scan(metric, blocks_.data(), ids_.data(), ids_.size(), PrepareQuery(query, metric), selector);
+  const QueryBins prepared = PrepareQuery(query, metric);
+  switch (kernel_) {
+    case ScanKernel::kBaseline:
+      ScanBaseline(metric, blocks_.data(), ids_.data(), ids_.size(), prepared, selector);
+      break;
+    case ScanKernel::kAvx2:
+      ScanAvx2(metric, blocks_.data(), ids_.data(), ids_.size(), prepared, selector);
+      break;
+    case ScanKernel::kAvx512:
+      ScanAvx512(metric, blocks_.data(), ids_.data(), ids_.size(), prepared, selector);
+      break;
+  }
   return selector.Take(metric);
 }
 

@@ -1,9 +1,10 @@
 // Exact k-nearest-neighbour search over 8-bin histograms.
 //
 // Histograms are held in contiguous float arrays and scanned linearly; the distance loop has no
-// branches and is compiled for AVX2 too (chosen at run time), so it vectorises, and a block of
-// clips is looked at one by one only when one of them would enter the result. Results are sorted
-// by (distance, id): equal distances are broken by the smaller id, so results are deterministic.
+// branches and is compiled for AVX-512 and AVX2 too (chosen at run time), so it vectorises, and
+// a vector of clips is looked at one by one only when one of them would enter the result. Results
+// are sorted by (distance, id): equal distances are broken by the smaller id, so results are
+// deterministic.
 //
 // HistogramIndex is not synchronised: concurrent Search calls are safe, Add/Remove need
 // external exclusion against everything else.
@@ -13,10 +14,12 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "core/histogram_distance.h"
+#include "core/internal/cache_line_allocator.h"
 #include "core/symbol.h"
 
 namespace motionq {
@@ -27,11 +30,22 @@ struct Neighbor {
   friend bool operator==(const Neighbor&, const Neighbor&) = default;
 };
 
+// The instruction set a scan runs on: 4, 8 or 16 clips per vector operation. Every kernel
+// returns the same results, bit for bit; only the speed differs.
+enum class ScanKernel { kBaseline, kAvx2, kAvx512 };
+
+std::string_view ScanKernelName(ScanKernel kernel);
+bool IsSupported(ScanKernel kernel);  // by this CPU and operating system
+ScanKernel FastestScanKernel();       // of those supported
+
 class HistogramIndex {
  public:
   // Histograms are stored in blocks of kBlockRows: bin-major within a block, so the distance
-  // loop runs across kBlockRows clips at once.
-  static constexpr int kBlockRows = 8;
+  // loop runs across the clips of a block, one vector register of them at a time.
+  static constexpr int kBlockRows = 16;
+
+  // An unsupported `kernel` falls back to the baseline one.
+  explicit HistogramIndex(ScanKernel kernel = FastestScanKernel());
 
   // AlreadyExists if `id` is present; InvalidArgument if a bin is negative or not finite.
   // Ids are best added in ascending order (appended in O(1)); a smaller id shifts the rows
@@ -64,9 +78,11 @@ class HistogramIndex {
   float* Slot(std::size_t row);  // bin 0 of `row`; bin b is at Slot(row)[b * kBlockRows]
   const float* Slot(std::size_t row) const;
 
-  std::vector<float> blocks_;      // ceil(ids_.size() / kBlockRows) blocks of kBlockRows * 8
+  // ceil(ids_.size() / kBlockRows) blocks of kBlockRows * 8, each bin of a block on its own line
+  std::vector<float, internal::CacheLineAllocator<float>> blocks_;
   std::vector<std::int64_t> ids_;  // ascending; removed rows keep their id until compacted
   std::size_t removed_ = 0;
+  ScanKernel kernel_;
 };
 
 }  // namespace motionq

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/knn.h"
 #include "server/process_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
@@ -56,8 +57,10 @@ int main(int argc, char** argv) {
     spdlog::critical("cannot start: {}", server.status().ToString());
     return 1;
   }
-  spdlog::info("database {}, codebook version {}, {} clips indexed", config->server.engine.db_path,
-               (*server)->engine().codebook()->version, (*server)->engine().index().size());
+  spdlog::info("database {}, codebook version {}, {} clips indexed ({} scan)",
+               config->server.engine.db_path, (*server)->engine().codebook()->version,
+               (*server)->engine().index().size(),
+               motionq::ScanKernelName(motionq::FastestScanKernel()));
 
   std::thread signal_thread([&signals, &server, grace = config->shutdown_grace] {
     int signal_number = 0;

@@ -41,10 +41,21 @@ std::vector<Neighbor> BruteForce(const std::vector<std::pair<std::int64_t, Histo
   return all;
 }
 
-TEST(KnnTest, ManyEqualHistogramsAreRankedBySmallerIdWhateverTheOrderOfStorage) {
+// Every test runs on each scan kernel this CPU supports.
+class KnnTest : public testing::TestWithParam<ScanKernel> {};
+
+std::vector<ScanKernel> SupportedKernels() {
+  std::vector<ScanKernel> kernels;
+  for (ScanKernel kernel : {ScanKernel::kBaseline, ScanKernel::kAvx2, ScanKernel::kAvx512}) {
+    if (IsSupported(kernel)) kernels.push_back(kernel);
+  }
+  return kernels;
+}
+
+TEST_P(KnnTest, ManyEqualHistogramsAreRankedBySmallerIdWhateverTheOrderOfStorage) {
   std::mt19937_64 rng(23);
   const Histogram shapes[3] = {RandomHistogram(rng), RandomHistogram(rng), RandomHistogram(rng)};
-  HistogramIndex index;
+  HistogramIndex index(GetParam());
   std::vector<std::pair<std::int64_t, Histogram>> items;
   std::vector<std::int64_t> ids(3000);
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i) * 7 + 1;
@@ -78,9 +89,9 @@ TEST(KnnTest, ManyEqualHistogramsAreRankedBySmallerIdWhateverTheOrderOfStorage) 
   expect_brute_force_order();
 }
 
-TEST(KnnTest, EqualsBruteForceForEveryMetric) {
+TEST_P(KnnTest, EqualsBruteForceForEveryMetric) {
   std::mt19937_64 rng(17);
-  HistogramIndex index;
+  HistogramIndex index(GetParam());
   std::vector<std::pair<std::int64_t, Histogram>> items;
   for (int i = 0; i < 2000; ++i) {
     const std::int64_t id = static_cast<std::int64_t>(rng() % 1000000);
@@ -103,8 +114,8 @@ TEST(KnnTest, EqualsBruteForceForEveryMetric) {
   }
 }
 
-TEST(KnnTest, TiesAreBrokenBySmallerId) {
-  HistogramIndex index;
+TEST_P(KnnTest, TiesAreBrokenBySmallerId) {
+  HistogramIndex index(GetParam());
   const Histogram same = {0.25, 0.25, 0.25, 0.25, 0, 0, 0, 0};
   for (std::int64_t id : {50, 7, 300, 12}) ASSERT_TRUE(index.Add(id, same).ok());
   ASSERT_TRUE(index.Add(1, {1, 0, 0, 0, 0, 0, 0, 0}).ok());
@@ -116,8 +127,8 @@ TEST(KnnTest, TiesAreBrokenBySmallerId) {
   EXPECT_EQ(got[0].distance, 0.0);
 }
 
-TEST(KnnTest, ExcludeRemoveAndSmallK) {
-  HistogramIndex index;
+TEST_P(KnnTest, ExcludeRemoveAndSmallK) {
+  HistogramIndex index(GetParam());
   ASSERT_TRUE(index.Add(1, {1, 0, 0, 0, 0, 0, 0, 0}).ok());
   ASSERT_TRUE(index.Add(2, {0.9, 0.1, 0, 0, 0, 0, 0, 0}).ok());
   ASSERT_TRUE(index.Add(3, {0, 1, 0, 0, 0, 0, 0, 0}).ok());
@@ -136,9 +147,9 @@ TEST(KnnTest, ExcludeRemoveAndSmallK) {
   EXPECT_NEAR(after[1].distance, 2.0, 1e-6);
 }
 
-TEST(KnnTest, AdmitRestrictsTheSearchToTheIdsItAccepts) {
+TEST_P(KnnTest, AdmitRestrictsTheSearchToTheIdsItAccepts) {
   std::mt19937_64 rng(29);
-  HistogramIndex index;
+  HistogramIndex index(GetParam());
   std::vector<std::pair<std::int64_t, Histogram>> even;
   for (std::int64_t id = 1; id <= 500; ++id) {
     const Histogram h = RandomHistogram(rng);
@@ -159,8 +170,8 @@ TEST(KnnTest, AdmitRestrictsTheSearchToTheIdsItAccepts) {
                   .empty());
 }
 
-TEST(KnnTest, RemovedIdsCanBeAddedAgainAndNonFiniteBinsAreRejected) {
-  HistogramIndex index;
+TEST_P(KnnTest, RemovedIdsCanBeAddedAgainAndNonFiniteBinsAreRejected) {
+  HistogramIndex index(GetParam());
   for (std::int64_t id = 1; id <= 40; ++id) {
     ASSERT_TRUE(index.Add(id, {1, 0, 0, 0, 0, 0, 0, 0}).ok());
   }
@@ -184,6 +195,37 @@ TEST(KnnTest, RemovedIdsCanBeAddedAgainAndNonFiniteBinsAreRejected) {
   EXPECT_FALSE(index.Contains(99));
   EXPECT_EQ(index.size(), 21u);
 }
+
+TEST(KnnKernelsTest, EveryKernelReturnsTheSameBits) {
+  std::mt19937_64 rng(31);
+  std::vector<HistogramIndex> indexes;
+  for (ScanKernel kernel : SupportedKernels()) indexes.emplace_back(kernel);
+  ASSERT_FALSE(indexes.empty());
+  // 1,003 rows: the last block is partly padding, for every width.
+  for (std::int64_t id = 1; id <= 1003; ++id) {
+    const Histogram h = RandomHistogram(rng);
+    for (HistogramIndex& index : indexes) ASSERT_TRUE(index.Add(id, h).ok());
+  }
+  for (std::int64_t id = 5; id <= 1003; id += 9) {
+    for (HistogramIndex& index : indexes) ASSERT_TRUE(index.Remove(id).ok());
+  }
+  for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
+                                 HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
+    for (int q = 0; q < 10; ++q) {
+      const Histogram query = RandomHistogram(rng);
+      const std::vector<Neighbor> want = indexes[0].Search(query, 50, metric);
+      ASSERT_EQ(want.size(), 50u);
+      for (const HistogramIndex& index : indexes) {
+        EXPECT_EQ(index.Search(query, 50, metric), want) << HistogramMetricName(metric);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SupportedKernels, KnnTest, testing::ValuesIn(SupportedKernels()),
+                         [](const testing::TestParamInfo<ScanKernel>& info) {
+                           return std::string(ScanKernelName(info.param));
+                         });
 
 }  // namespace
 }  // namespace motionq
