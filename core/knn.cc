@@ -257,6 +257,21 @@ void ScanBaseline(HistogramMetric metric, const float* blocks, const std::int64_
   ScanAll<4>(metric, blocks, ids, rows, query, selector);
 }
 
+using ScanFunction = void (*)(HistogramMetric, const float*, const std::int64_t*, std::size_t,
+                              const QueryBins&, NearestSelector&);
+
+ScanFunction ScanFor(ScanKernel kernel) {
+  switch (kernel) {
+    case ScanKernel::kAvx2:
+      return ScanAvx2;
+    case ScanKernel::kAvx512:
+      return ScanAvx512;
+    case ScanKernel::kBaseline:
+      break;
+  }
+  return ScanBaseline;
+}
+
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 }  // namespace
@@ -384,18 +399,8 @@ std::vector<Neighbor> HistogramIndex::Search(const Histogram& query, int k, Hist
                                              const std::function<bool(std::int64_t)>& admit) const {
   if (k <= 0 || size() == 0) return {};
   NearestSelector selector(k, exclude, admit);
-  const QueryBins prepared = PrepareQuery(query, metric);
-  switch (kernel_) {
-    case ScanKernel::kBaseline:
-      ScanBaseline(metric, blocks_.data(), ids_.data(), ids_.size(), prepared, selector);
-      break;
-    case ScanKernel::kAvx2:
-      ScanAvx2(metric, blocks_.data(), ids_.data(), ids_.size(), prepared, selector);
-      break;
-    case ScanKernel::kAvx512:
-      ScanAvx512(metric, blocks_.data(), ids_.data(), ids_.size(), prepared, selector);
-      break;
-  }
+  ScanFor(kernel_)(metric, blocks_.data(), ids_.data(), ids_.size(), PrepareQuery(query, metric),
+                   selector);
   return selector.Take(metric);
 }
 
