@@ -7,18 +7,21 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/internal/knn_bound.h"
 
 namespace motionq {
 namespace {
 
 constexpr int kBins = kSymbolCount;
 constexpr int kBlockRows = HistogramIndex::kBlockRows;
+constexpr int kGroupRows = HistogramIndex::kGroupRows;
 
 // Distances are computed in single precision over the float store. L2 is kept squared during
 // the scan (same order) and rooted for the results.
 //
 // Lanes<kWidth> holds one bin of kWidth clips (GCC vector extension), one register of the
 // instruction set a kernel is compiled for; a block of kBlockRows clips is read kWidth at a time.
+// Codes<kWidth>, of the same width, holds one bin's codes of 4 * kWidth clips.
 // Each clip's distance is the same float operations in the same order whatever the width, and
 // knn.cc is compiled without FMA contraction, so every kernel returns the same bits.
 // The helpers below pass vectors by value but are always inlined, so GCC's -Wpsabi notes on
@@ -27,12 +30,16 @@ template <int kWidth>
 struct VectorTypes {  // (an alias template would drop the vector attribute)
   typedef float Lanes __attribute__((vector_size(kWidth * sizeof(float))));
   typedef std::int32_t Bits __attribute__((vector_size(kWidth * sizeof(float))));
+  typedef std::uint8_t Codes __attribute__((vector_size(kWidth * sizeof(float))));
 };
 template <int kWidth>
 using Lanes = typename VectorTypes<kWidth>::Lanes;
 template <int kWidth>
 using LaneBits = typename VectorTypes<kWidth>::Bits;
-static_assert(sizeof(Lanes<16>) == 64 && sizeof(LaneBits<4>) == 16);
+template <int kWidth>
+using Codes = typename VectorTypes<kWidth>::Codes;
+static_assert(sizeof(Lanes<16>) == 64 && sizeof(LaneBits<4>) == 16 && sizeof(Codes<16>) == 64);
+static_assert(kGroupRows % (4 * 16) == 0 && kGroupRows % kBlockRows == 0);
 
 // Branch-free lane-wise helpers: bit operations, which every vector unit has.
 template <int kWidth>
@@ -53,6 +60,7 @@ struct QueryBins {
   float value[kBins];
   int bin[kBins];
   int active = kBins;
+  float natural[kBins];  // value in bin order
 };
 
 QueryBins PrepareQuery(const Histogram& query, HistogramMetric metric) {
@@ -64,6 +72,7 @@ QueryBins PrepareQuery(const Histogram& query, HistogramMetric metric) {
       const float value = static_cast<float>(query[b]);  // as the kernel divides by it
       if (reorder && (value != 0) != (pass == 0)) continue;
       prepared.value[next] = value;
+      prepared.natural[b] = value;
       prepared.bin[next++] = b;
     }
     if (reorder && pass == 0) prepared.active = next;
@@ -123,6 +132,25 @@ template <HistogramMetric kMetric, int kActive, int kWidth>
   return total;
 }
 
+// B of core/internal/knn_bound.h for 4 * kWidth clips of a group (bin b of clip l at
+// codes[b * kGroupRows + l]), less than which their distances may beat the threshold.
+template <int kWidth>
+[[gnu::always_inline]] inline Codes<kWidth> GroupBounds(const std::uint8_t* codes,
+                                                        const Codes<kWidth>* query) {
+  using C = Codes<kWidth>;
+  const C one = C{} + 1, cap = C{} + internal::PruneLimit::kBinCap;
+  C total = {};
+#pragma GCC unroll 8
+  for (int b = 0; b < kBins; ++b) {
+    C x;
+    std::memcpy(&x, codes + b * kGroupRows, sizeof x);
+    const C distance = (x > query[b] ? x : query[b]) - (x < query[b] ? x : query[b]);
+    const C term = distance > one ? distance : one;
+    total += term < cap ? term : cap;
+  }
+  return total;
+}
+
 // The k best (distance, id) pairs of everything offered, by (distance, id). Offers must come in
 // ascending id order: a distance equal to the k-th best then never enters.
 class NearestSelector {
@@ -179,8 +207,18 @@ class NearestSelector {
   float worst_ = std::numeric_limits<float>::infinity();  // the k-th best once full
 };
 
-template <int kWidth>
-[[gnu::always_inline]] inline bool AnyLane(LaneBits<kWidth> mask) {
+template <int kBytes>
+[[gnu::always_inline]] inline bool AnyByte(const std::int8_t* mask) {
+  static_assert(kBytes % sizeof(std::uint32_t) == 0);
+  std::uint32_t words[kBytes / sizeof(std::uint32_t)];
+  std::memcpy(words, mask, sizeof words);
+  std::uint32_t any = 0;
+  for (std::uint32_t word : words) any |= word;
+  return any != 0;
+}
+
+template <typename Mask>
+[[gnu::always_inline]] inline bool AnyLane(Mask mask) {
   std::uint64_t words[sizeof mask / sizeof(std::uint64_t)];
   std::memcpy(words, &mask, sizeof mask);
   std::uint64_t any = 0;
@@ -188,77 +226,105 @@ template <int kWidth>
   return any != 0;
 }
 
+// The rows of the index as a kernel reads them.
+struct Store {
+  const float* blocks;
+  const std::uint8_t* codes;
+  const std::int64_t* ids;
+  std::size_t rows;
+};
+
+// Offers `selector` the distances of the rows whose bound does not rule them out: 4 * kWidth
+// rows are screened at once, and the distances of the kWidth-row quarters with a row left
+// computed together.
 template <HistogramMetric kMetric, int kWidth, int kActive = kBins>
-[[gnu::always_inline]] inline void ScanBlocks(const float* blocks, const std::int64_t* ids,
-                                              std::size_t rows, const QueryBins& prepared,
+[[gnu::always_inline]] inline void ScanBlocks(const Store& store, const QueryBins& prepared,
+                                              const internal::PruneLimit& prune,
                                               NearestSelector& selector) {
   static_assert(kBlockRows % kWidth == 0);
   Lanes<kWidth> query[kBins];
+  Codes<kWidth> query_codes[kBins];
   int offset[kBins];
   for (int i = 0; i < kBins; ++i) {
     query[i] = Lanes<kWidth>{} + prepared.value[i];
+    query_codes[i] = Codes<kWidth>{} + prune.query_codes()[i];
     offset[i] = prepared.bin[i] * kBlockRows;
   }
-  for (std::size_t first = 0; first < rows; first += kWidth) {
-    const float* lanes = blocks + first / kBlockRows * (kBlockRows * kBins) + first % kBlockRows;
-    const Lanes<kWidth> d = BlockDistances<kMetric, kActive, kWidth>(lanes, query, offset);
-    if (!AnyLane<kWidth>(d < selector.threshold())) continue;
-    float distances[kWidth];
-    std::memcpy(distances, &d, sizeof d);
-    selector.OfferBlock(distances, ids + first, std::min<std::size_t>(kWidth, rows - first));
+  Codes<kWidth> limit = Codes<kWidth>{} + prune.For(selector.threshold());
+  for (std::size_t group = 0; group < store.rows; group += 4 * kWidth) {
+    const std::uint8_t* codes =
+        store.codes + group / kGroupRows * (kGroupRows * kBins) + group % kGroupRows;
+    const auto left = GroupBounds<kWidth>(codes, query_codes) < limit;
+    if (!AnyLane(left)) continue;
+    std::int8_t quarters[4][kWidth];
+    std::memcpy(quarters, &left, sizeof quarters);
+    const std::size_t end = std::min(store.rows, group + 4 * kWidth);
+    for (std::size_t first = group; first < end; first += kWidth) {
+      if (!AnyByte<kWidth>(quarters[(first - group) / kWidth])) continue;
+      const float* lanes =
+          store.blocks + first / kBlockRows * (kBlockRows * kBins) + first % kBlockRows;
+      const Lanes<kWidth> d = BlockDistances<kMetric, kActive, kWidth>(lanes, query, offset);
+      if (!AnyLane(d < selector.threshold())) continue;
+      float distances[kWidth];
+      std::memcpy(distances, &d, sizeof d);
+      selector.OfferBlock(distances, store.ids + first, std::min<std::size_t>(kWidth, end - first));
+      limit = Codes<kWidth>{} + prune.For(selector.threshold());
+    }
   }
 }
 
 // One chi-square kernel per count of non-zero query bins.
 template <int kWidth, int... kActive>
-[[gnu::always_inline]] inline void ScanChiSquare(const float* blocks, const std::int64_t* ids,
-                                                 std::size_t rows, const QueryBins& query,
+[[gnu::always_inline]] inline void ScanChiSquare(const Store& store, const QueryBins& query,
+                                                 const internal::PruneLimit& prune,
                                                  NearestSelector& selector,
                                                  std::integer_sequence<int, kActive...>) {
-  (void)((query.active == kActive && (ScanBlocks<HistogramMetric::kChiSquare, kWidth, kActive>(
-                                          blocks, ids, rows, query, selector),
-                                      true)) ||
+  (void)((query.active == kActive &&
+          (ScanBlocks<HistogramMetric::kChiSquare, kWidth, kActive>(store, query, prune, selector),
+           true)) ||
          ...);
 }
 
 // Offers every row's distance to `selector`, kWidth clips per vector operation.
 template <int kWidth>
-[[gnu::always_inline]] inline void ScanAll(HistogramMetric metric, const float* blocks,
-                                           const std::int64_t* ids, std::size_t rows,
-                                           const QueryBins& query, NearestSelector& selector) {
+[[gnu::always_inline]] inline void ScanAll(HistogramMetric metric, const Store& store,
+                                           const QueryBins& query,
+                                           const internal::PruneLimit& prune,
+                                           NearestSelector& selector) {
   switch (metric) {
     case HistogramMetric::kL1:
-      return ScanBlocks<HistogramMetric::kL1, kWidth>(blocks, ids, rows, query, selector);
+      return ScanBlocks<HistogramMetric::kL1, kWidth>(store, query, prune, selector);
     case HistogramMetric::kL2:
-      return ScanBlocks<HistogramMetric::kL2, kWidth>(blocks, ids, rows, query, selector);
+      return ScanBlocks<HistogramMetric::kL2, kWidth>(store, query, prune, selector);
     case HistogramMetric::kChiSquare:
-      return ScanChiSquare<kWidth>(blocks, ids, rows, query, selector,
+      return ScanChiSquare<kWidth>(store, query, prune, selector,
                                    std::make_integer_sequence<int, kBins + 1>());
     case HistogramMetric::kIntersection:
-      return ScanBlocks<HistogramMetric::kIntersection, kWidth>(blocks, ids, rows, query, selector);
+      return ScanBlocks<HistogramMetric::kIntersection, kWidth>(store, query, prune, selector);
   }
 }
 
 // The kernels, one per instruction set. GCC's vector extension lowers a vector wider than the
 // target's registers poorly (16 lanes on AVX2 ran 4x slower than 8), so each kernel uses its
 // own register width rather than target_clones of one width.
-[[gnu::target("avx512f")]] void ScanAvx512(HistogramMetric metric, const float* blocks,
-                                           const std::int64_t* ids, std::size_t rows,
-                                           const QueryBins& query, NearestSelector& selector) {
-  ScanAll<16>(metric, blocks, ids, rows, query, selector);
+[[gnu::target("avx512f,avx512bw")]] void ScanAvx512(HistogramMetric metric, const Store& store,
+                                                    const QueryBins& query,
+                                                    const internal::PruneLimit& prune,
+                                                    NearestSelector& selector) {
+  ScanAll<16>(metric, store, query, prune, selector);
 }
-[[gnu::target("avx2")]] void ScanAvx2(HistogramMetric metric, const float* blocks,
-                                      const std::int64_t* ids, std::size_t rows,
-                                      const QueryBins& query, NearestSelector& selector) {
-  ScanAll<8>(metric, blocks, ids, rows, query, selector);
+[[gnu::target("avx2")]] void ScanAvx2(HistogramMetric metric, const Store& store,
+                                      const QueryBins& query, const internal::PruneLimit& prune,
+                                      NearestSelector& selector) {
+  ScanAll<8>(metric, store, query, prune, selector);
 }
-void ScanBaseline(HistogramMetric metric, const float* blocks, const std::int64_t* ids,
-                  std::size_t rows, const QueryBins& query, NearestSelector& selector) {
-  ScanAll<4>(metric, blocks, ids, rows, query, selector);
+void ScanBaseline(HistogramMetric metric, const Store& store, const QueryBins& query,
+                  const internal::PruneLimit& prune, NearestSelector& selector) {
+  ScanAll<4>(metric, store, query, prune, selector);
 }
 
-using ScanFunction = void (*)(HistogramMetric, const float*, const std::int64_t*, std::size_t,
-                              const QueryBins&, NearestSelector&);
+using ScanFunction = void (*)(HistogramMetric, const Store&, const QueryBins&,
+                              const internal::PruneLimit&, NearestSelector&);
 
 ScanFunction ScanFor(ScanKernel kernel) {
   switch (kernel) {
@@ -296,7 +362,7 @@ bool IsSupported(ScanKernel kernel) {
     case ScanKernel::kAvx2:
       return __builtin_cpu_supports("avx2");
     case ScanKernel::kAvx512:
-      return __builtin_cpu_supports("avx512f");
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
   }
   return false;
 }
@@ -327,22 +393,31 @@ const float* HistogramIndex::Slot(std::size_t row) const {
 
 void HistogramIndex::WriteRow(std::size_t row, const float* bins) {
   float* slot = Slot(row);
-  for (int b = 0; b < kBins; ++b) slot[b * kBlockRows] = bins ? bins[b] : kNaN;
+  std::uint8_t* code = codes_.data() + (row / kGroupRows) * kGroupRows * kBins + row % kGroupRows;
+  for (int b = 0; b < kBins; ++b) {
+    slot[b * kBlockRows] = bins ? bins[b] : kNaN;
+    code[b * kGroupRows] = internal::BinCode(slot[b * kBlockRows]);
+  }
 }
 
 void HistogramIndex::AppendRow(std::int64_t id) {
-  if (ids_.size() % kBlockRows == 0) blocks_.resize(blocks_.size() + kBlockRows * kBins, kNaN);
+  if (ids_.size() % kGroupRows == 0) {
+    blocks_.resize(blocks_.size() + kGroupRows * kBins, kNaN);
+    codes_.resize(codes_.size() + kGroupRows * kBins, internal::BinCode(kNaN));
+  }
   ids_.push_back(id);
 }
 
 absl::Status HistogramIndex::Add(std::int64_t id, const Histogram& histogram) {
   float bins[kBins];
+  double sum = 0;
   for (int b = 0; b < kBins; ++b) {
     if (!(histogram[b] >= 0 && std::isfinite(histogram[b]))) {
       return absl::InvalidArgumentError(absl::StrCat(
           "histogram ", id, ": bin ", b, " is ", histogram[b], ", expected a finite value >= 0"));
     }
     bins[b] = static_cast<float>(histogram[b]);
+    sum += bins[b];
   }
   const std::size_t row = LowerBound(id);
   if (row < ids_.size() && ids_[row] == id) {
@@ -359,6 +434,7 @@ absl::Status HistogramIndex::Add(std::int64_t id, const Histogram& histogram) {
     ids_[row] = id;
   }
   WriteRow(row, bins);
+  largest_row_sum_ = std::max(largest_row_sum_, sum);
   return absl::OkStatus();
 }
 
@@ -373,16 +449,21 @@ absl::Status HistogramIndex::Remove(std::int64_t id) {
 
 void HistogramIndex::Compact() {
   std::size_t kept = 0;
+  largest_row_sum_ = 0;
   for (std::size_t row = 0; row < ids_.size(); ++row) {
     if (IsRemoved(row)) continue;
     float bins[kBins];
-    for (int b = 0; b < kBins; ++b) bins[b] = Slot(row)[b * kBlockRows];
+    double sum = 0;
+    for (int b = 0; b < kBins; ++b) sum += bins[b] = Slot(row)[b * kBlockRows];
+    largest_row_sum_ = std::max(largest_row_sum_, sum);
     ids_[kept] = ids_[row];
     WriteRow(kept++, bins);
   }
   for (std::size_t row = kept; row < ids_.size(); ++row) WriteRow(row, nullptr);  // padding
   ids_.resize(kept);
-  blocks_.resize((kept + kBlockRows - 1) / kBlockRows * kBlockRows * kBins);
+  const std::size_t groups = (kept + kGroupRows - 1) / kGroupRows;
+  blocks_.resize(groups * kGroupRows * kBins);
+  codes_.resize(groups * kGroupRows * kBins);
   removed_ = 0;
 }
 
@@ -399,8 +480,9 @@ std::vector<Neighbor> HistogramIndex::Search(const Histogram& query, int k, Hist
                                              const std::function<bool(std::int64_t)>& admit) const {
   if (k <= 0 || size() == 0) return {};
   NearestSelector selector(k, exclude, admit);
-  ScanFor(kernel_)(metric, blocks_.data(), ids_.data(), ids_.size(), PrepareQuery(query, metric),
-                   selector);
+  const QueryBins prepared = PrepareQuery(query, metric);
+  ScanFor(kernel_)(metric, {blocks_.data(), codes_.data(), ids_.data(), ids_.size()}, prepared,
+                   internal::PruneLimit(metric, prepared.natural, largest_row_sum_), selector);
   return selector.Take(metric);
 }
 

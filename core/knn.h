@@ -2,7 +2,9 @@
 //
 // Histograms are held in contiguous float arrays and scanned linearly; the distance loop has no
 // branches and is compiled for AVX-512 and AVX2 too (chosen at run time), so it vectorises, and
-// a vector of clips is looked at one by one only when one of them would enter the result. Results
+// a vector of clips is looked at one by one only when one of them would enter the result. Before
+// their distances, rows are screened by a lower bound computed from 8-bit codes of their bins
+// (core/internal/knn_bound.h), which skips most of them without changing any result. Results
 // are sorted by (distance, id): equal distances are broken by the smaller id, so results are
 // deterministic.
 //
@@ -41,8 +43,10 @@ ScanKernel FastestScanKernel();       // of those supported
 class HistogramIndex {
  public:
   // Histograms are stored in blocks of kBlockRows: bin-major within a block, so the distance
-  // loop runs across the clips of a block, one vector register of them at a time.
+  // loop runs across the clips of a block, one vector register of them at a time. Their codes
+  // are stored alike in groups of kGroupRows (four blocks), read four times as many at a time.
   static constexpr int kBlockRows = 16;
+  static constexpr int kGroupRows = 4 * kBlockRows;
 
   // An unsupported `kernel` falls back to the baseline one.
   explicit HistogramIndex(ScanKernel kernel = FastestScanKernel());
@@ -68,7 +72,7 @@ class HistogramIndex {
  private:
   // Rows are kept in ascending id order, so of equal distances the first one scanned has the
   // smaller id and the scan needs no tie test. Removed rows and the padding lanes of the last
-  // block hold NaN, which compares below no distance.
+  // group hold NaN, which compares below no distance (and code 255).
   std::size_t LowerBound(std::int64_t id) const;
   std::optional<std::size_t> LiveRow(std::int64_t id) const;  // the row of a stored id
   bool IsRemoved(std::size_t row) const;
@@ -78,8 +82,11 @@ class HistogramIndex {
   float* Slot(std::size_t row);  // bin 0 of `row`; bin b is at Slot(row)[b * kBlockRows]
   const float* Slot(std::size_t row) const;
 
-  // ceil(ids_.size() / kBlockRows) blocks of kBlockRows * 8, each bin of a block on its own line
+  // ceil(ids_.size() / kGroupRows) groups, as blocks of kBlockRows * 8 floats and as
+  // kGroupRows * 8 codes; each bin of a block, and each group, on its own cache line
   std::vector<float, internal::CacheLineAllocator<float>> blocks_;
+  std::vector<std::uint8_t, internal::CacheLineAllocator<std::uint8_t>> codes_;
+  double largest_row_sum_ = 0;     // of the bins of any row added (since the last compaction)
   std::vector<std::int64_t> ids_;  // ascending; removed rows keep their id until compacted
   std::size_t removed_ = 0;
   ScanKernel kernel_;

@@ -196,6 +196,56 @@ TEST_P(KnnTest, RemovedIdsCanBeAddedAgainAndNonFiniteBinsAreRejected) {
   EXPECT_EQ(index.size(), 21u);
 }
 
+// Near the query, on and beside the codes' boundaries (c / 255), some bins of 1 and above, sums
+// other than 1: where the scan's lower bound is tightest.
+Histogram NearAndAwkward(std::mt19937_64& rng, const Histogram& query) {
+  Histogram h;
+  const double scale[] = {1.0, 1.0, 0.5, 3.0};
+  const double s = scale[rng() % 4];
+  for (int b = 0; b < kSymbolCount; ++b) {
+    const int code =
+        std::clamp(static_cast<int>(query[b] * s * 255) + static_cast<int>(rng() % 5) - 2, 0, 300);
+    const float edge = static_cast<float>(code / 255.0);
+    h[b] = rng() % 2 ? edge : std::nextafter(edge, rng() % 2 ? 0.0f : 2.0f);
+  }
+  return h;
+}
+
+// Searching for all rows puts off every pruning (the threshold stays infinite until the last
+// row), so its first k must be exactly what the pruned search for k returns.
+TEST_P(KnnTest, PruningChangesNoResult) {
+  std::mt19937_64 rng(37);
+  HistogramIndex index(GetParam());
+  std::vector<Histogram> queries;
+  for (int q = 0; q < 6; ++q) queries.push_back(RandomHistogram(rng));
+  queries.push_back({0, 0, 0, 0, 0, 0, 0, 0});
+  queries.push_back({1.5, 0, 1.0 / 255, 2.0 / 255, 0, 0, 0, 0.25});
+  std::int64_t id = 0;
+  for (const Histogram& query : queries) {
+    for (int i = 0; i < 400; ++i) ASSERT_TRUE(index.Add(++id, NearAndAwkward(rng, query)).ok());
+    for (int i = 0; i < 100; ++i) ASSERT_TRUE(index.Add(++id, RandomHistogram(rng)).ok());
+  }
+  ASSERT_TRUE(index.Add(++id, {40, 0, 0, 0, 0, 0, 0, 0}).ok());  // the largest sum, then removed
+  const auto expect_unchanged = [&] {
+    for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
+                                   HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
+      for (const Histogram& query : queries) {
+        for (int k : {1, 10, 100}) {
+          std::vector<Neighbor> want = index.Search(query, static_cast<int>(index.size()), metric);
+          want.resize(k);
+          EXPECT_EQ(index.Search(query, k, metric), want)
+              << HistogramMetricName(metric) << " k " << k;
+        }
+      }
+    }
+  };
+  expect_unchanged();
+  for (std::int64_t removed = 1; removed < id; removed += 3)
+    ASSERT_TRUE(index.Remove(removed).ok());
+  ASSERT_TRUE(index.Remove(id).ok());
+  expect_unchanged();  // after compaction, with a new largest sum
+}
+
 TEST(KnnKernelsTest, EveryKernelReturnsTheSameBits) {
   std::mt19937_64 rng(31);
   std::vector<HistogramIndex> indexes;
