@@ -132,23 +132,31 @@ template <HistogramMetric kMetric, int kActive, int kWidth>
   return total;
 }
 
-// B of core/internal/knn_bound.h for 4 * kWidth clips of a group (bin b of clip l at
-// codes[b * kGroupRows + l]), less than which their distances may beat the threshold.
-template <int kWidth>
-[[gnu::always_inline]] inline Codes<kWidth> GroupBounds(const std::uint8_t* codes,
-                                                        const Codes<kWidth>* query) {
+// For 4 * kWidth clips of a group (bin b of clip l at codes[b * kGroupRows + l]), the mask of
+// those whose bounds of core/internal/knn_bound.h are below the limits, whose distances may beat
+// the threshold. Query code i (broadcast) belongs to the bin at offset[i] = bin * kGroupRows;
+// codes from kActive on are of bins where the query is 0 (chi-square's Z).
+template <int kWidth, int kActive>
+[[gnu::always_inline]] inline auto GroupLeft(const std::uint8_t* codes, const Codes<kWidth>* query,
+                                             const int* offset,
+                                             const internal::PruneLimit::Limits& limits) {
   using C = Codes<kWidth>;
   const C one = C{} + 1, cap = C{} + internal::PruneLimit::kBinCap;
-  C total = {};
+  C total = {}, zero_bins = {};
 #pragma GCC unroll 8
-  for (int b = 0; b < kBins; ++b) {
+  for (int i = 0; i < kBins; ++i) {
     C x;
-    std::memcpy(&x, codes + b * kGroupRows, sizeof x);
-    const C distance = (x > query[b] ? x : query[b]) - (x < query[b] ? x : query[b]);
+    std::memcpy(&x, codes + offset[i], sizeof x);
+    const C distance = (x > query[i] ? x : query[i]) - (x < query[i] ? x : query[i]);
     const C term = distance > one ? distance : one;
-    total += term < cap ? term : cap;
+    (i < kActive ? total : zero_bins) += term < cap ? term : cap;
   }
-  return total;
+  const C all_limit = C{} + limits.all;
+  if constexpr (kActive == kBins) return total < all_limit;
+  // Where Z rules a clip out, B is taken as 255, which no limit exceeds (one compare, not two
+  // and-ed: GCC 12 scalarises the latter on AVX-512).
+  const C ruled_out = C{} + internal::PruneLimit::kNoLimit;
+  return (zero_bins < C{} + limits.zero_bins ? total + zero_bins : ruled_out) < all_limit;
 }
 
 // The k best (distance, id) pairs of everything offered, by (distance, id). Offers must come in
@@ -244,17 +252,18 @@ template <HistogramMetric kMetric, int kWidth, int kActive = kBins>
   static_assert(kBlockRows % kWidth == 0);
   Lanes<kWidth> query[kBins];
   Codes<kWidth> query_codes[kBins];
-  int offset[kBins];
+  int offset[kBins], code_offset[kBins];
   for (int i = 0; i < kBins; ++i) {
     query[i] = Lanes<kWidth>{} + prepared.value[i];
-    query_codes[i] = Codes<kWidth>{} + prune.query_codes()[i];
+    query_codes[i] = Codes<kWidth>{} + prune.query_codes()[prepared.bin[i]];
     offset[i] = prepared.bin[i] * kBlockRows;
+    code_offset[i] = prepared.bin[i] * kGroupRows;
   }
-  Codes<kWidth> limit = Codes<kWidth>{} + prune.For(selector.threshold());
+  internal::PruneLimit::Limits limits = prune.For(selector.threshold());
   for (std::size_t group = 0; group < store.rows; group += 4 * kWidth) {
     const std::uint8_t* codes =
         store.codes + group / kGroupRows * (kGroupRows * kBins) + group % kGroupRows;
-    const auto left = GroupBounds<kWidth>(codes, query_codes) < limit;
+    const auto left = GroupLeft<kWidth, kActive>(codes, query_codes, code_offset, limits);
     if (!AnyLane(left)) continue;
     std::int8_t quarters[4][kWidth];
     std::memcpy(quarters, &left, sizeof quarters);
@@ -268,7 +277,7 @@ template <HistogramMetric kMetric, int kWidth, int kActive = kBins>
       float distances[kWidth];
       std::memcpy(distances, &d, sizeof d);
       selector.OfferBlock(distances, store.ids + first, std::min<std::size_t>(kWidth, end - first));
-      limit = Codes<kWidth>{} + prune.For(selector.threshold());
+      limits = prune.For(selector.threshold());
     }
   }
 }
@@ -285,7 +294,7 @@ template <int kWidth, int... kActive>
          ...);
 }
 
-// Offers every row's distance to `selector`, kWidth clips per vector operation.
+// Scans every row for `selector`, kWidth clips per float vector operation.
 template <int kWidth>
 [[gnu::always_inline]] inline void ScanAll(HistogramMetric metric, const Store& store,
                                            const QueryBins& query,

@@ -11,6 +11,13 @@ constexpr double kCodeScale = 255;
 // ones the bound is derived for; these margins are a hundred times that.
 constexpr double kRelativeMargin = 1e-4;
 
+// The smallest sum of `bins` capped terms that implies an L1 distance of at least `l1` over them.
+std::uint8_t LimitFor(double l1, int bins) {
+  const double limit = std::ceil(bins + kCodeScale * l1);
+  if (!(limit < PruneLimit::kNoLimit)) return PruneLimit::kNoLimit;
+  return static_cast<std::uint8_t>(std::max(limit, 0.0));
+}
+
 }  // namespace
 
 std::uint8_t BinCode(float bin) {
@@ -25,12 +32,16 @@ PruneLimit::PruneLimit(HistogramMetric metric, const float (&query)[kSymbolCount
     if (!(query[b] >= 0 && std::isfinite(query[b]))) enabled_ = false;
     query_codes_[b] = BinCode(query[b]);
     sums_ += query[b];
+    if (metric == HistogramMetric::kChiSquare && query[b] == 0) {
+      zero_bins_[b] = 0xff;
+      ++zero_bin_count_;
+    }
   }
   if (!std::isfinite(sums_)) enabled_ = false;
 }
 
-std::uint8_t PruneLimit::For(float threshold) const {
-  if (!enabled_ || !std::isfinite(threshold)) return kNoLimit;
+PruneLimit::Limits PruneLimit::For(float threshold) const {
+  if (!enabled_ || !std::isfinite(threshold)) return {kNoLimit, kNoLimit};
   const double beaten = static_cast<double>(threshold) * (1 + kRelativeMargin);
   double l1 = 0;  // an L1 distance of at least this implies a distance of at least `beaten`
   switch (metric_) {
@@ -48,9 +59,8 @@ std::uint8_t PruneLimit::For(float threshold) const {
       l1 = 2 * (beaten - 1) + sums_ + 2 * kRelativeMargin * (1 + sums_);
       break;
   }
-  const double limit = std::ceil(8 + kCodeScale * l1);
-  if (!(limit < kNoLimit)) return kNoLimit;
-  return static_cast<std::uint8_t>(std::max(limit, 0.0));
+  return {LimitFor(l1, kSymbolCount),
+          zero_bin_count_ > 0 ? LimitFor(beaten, zero_bin_count_) : kNoLimit};
 }
 
 }  // namespace motionq::internal

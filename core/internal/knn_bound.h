@@ -8,7 +8,9 @@
 // (the cap keeps B within a byte, at most 248, and only loosens the bound), and
 //   L2^2 >= L1^2 / 8,  chi-square >= L1^2 / (sum x + sum q)  (both Cauchy-Schwarz),
 //   intersection = 1 - (sum x + sum q - L1) / 2.
-// The scan computes B for many rows at once and compares it with PruneLimit::For(threshold).
+// Chi-square has a second, often tighter bound: where the query's bin is 0 its term is x itself,
+// so chi-square >= (Z - z) / 255 for Z = the sum of the same capped terms over those z bins.
+// The scan computes B (and Z) for many rows at once and compares them with PruneLimit::For().
 //
 // Value types; thread-compatible.
 #ifndef MOTIONQ_CORE_INTERNAL_KNN_BOUND_H_
@@ -36,17 +38,25 @@ class PruneLimit {
 
   // The query's bin codes, as BinCode gives them.
   const std::uint8_t (&query_codes() const)[kSymbolCount] { return query_codes_; }
+  // 0xff for the bins whose terms Z sums (chi-square's, where the query is 0), else 0.
+  const std::uint8_t (&zero_bins() const)[kSymbolCount] { return zero_bins_; }
 
-  // A row whose B is at least this has a distance of at least `threshold` (the scan's k-th best
-  // distance so far; squared for L2) also as the kernels compute it in floats, so it cannot
-  // enter. Between 0 (prune every row) and kNoLimit (prune none).
-  std::uint8_t For(float threshold) const;
+  // A row whose B is at least `all`, or whose Z is at least `zero_bins`, has a distance of at
+  // least `threshold` (the scan's k-th best distance so far; squared for L2) also as the kernels
+  // compute it in floats, so it cannot enter. Each between 0 (prune every row) and kNoLimit.
+  struct Limits {
+    std::uint8_t all;
+    std::uint8_t zero_bins;
+  };
+  Limits For(float threshold) const;
 
  private:
   HistogramMetric metric_;
   bool enabled_ = true;
   double sums_ = 0;  // largest_row_sum + the query's bin sum
+  int zero_bin_count_ = 0;
   std::uint8_t query_codes_[kSymbolCount] = {};
+  std::uint8_t zero_bins_[kSymbolCount] = {};
 };
 
 }  // namespace motionq::internal

@@ -14,14 +14,17 @@ namespace {
 
 using Bins = float[kSymbolCount];
 
-// B as core/internal/knn_bound.h defines it.
-int Bound(const Bins& row, const PruneLimit& limit) {
-  int total = 0;
+// B and Z as core/internal/knn_bound.h defines them, against the limits for `threshold`.
+bool Prunes(const Bins& row, const PruneLimit& limit, float threshold) {
+  int all = 0, zero_bins = 0;
   for (int b = 0; b < kSymbolCount; ++b) {
     const int distance = std::abs(BinCode(row[b]) - limit.query_codes()[b]);
-    total += std::min(std::max(distance, 1), PruneLimit::kBinCap);
+    const int term = std::min(std::max(distance, 1), PruneLimit::kBinCap);
+    all += term;
+    if (limit.zero_bins()[b]) zero_bins += term;
   }
-  return total;
+  const PruneLimit::Limits limits = limit.For(threshold);
+  return all >= limits.all || zero_bins >= limits.zero_bins;
 }
 
 // The distance the scan compares with its threshold: squared for L2.
@@ -80,7 +83,7 @@ TEST(KnnBoundTest, NeverPrunesARowBelowTheThreshold) {
       const double distance = ScanDistance(row, query, metric);
       // A threshold just above the row's distance, which the row must not be pruned at.
       const float above = std::nextafter(static_cast<float>(distance * (1 + 1e-6) + 1e-7), 1e9f);
-      ASSERT_LT(Bound(row, limit), limit.For(above))
+      ASSERT_FALSE(Prunes(row, limit, above))
           << HistogramMetricName(metric) << " trial " << trial << " distance " << distance;
     }
   }
@@ -92,14 +95,14 @@ TEST(KnnBoundTest, PrunesFarRowsAndNothingForAnUnusableQueryOrThreshold) {
   for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
                                  HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
     const PruneLimit limit(metric, query, 1.0);
-    EXPECT_GE(Bound(far, limit), limit.For(0.001f)) << HistogramMetricName(metric);
-    EXPECT_EQ(limit.For(std::numeric_limits<float>::infinity()), PruneLimit::kNoLimit);
+    EXPECT_TRUE(Prunes(far, limit, 0.001f)) << HistogramMetricName(metric);
+    EXPECT_FALSE(Prunes(far, limit, std::numeric_limits<float>::infinity()));
   }
   Bins unusable = {0.5f, 0.5f, 0, 0, 0, 0, 0, 0};
   unusable[3] = -0.25f;
-  EXPECT_EQ(PruneLimit(HistogramMetric::kL1, unusable, 1.0).For(0.0f), PruneLimit::kNoLimit);
+  EXPECT_FALSE(Prunes(far, PruneLimit(HistogramMetric::kL1, unusable, 1.0), 0.0f));
   unusable[3] = std::numeric_limits<float>::infinity();
-  EXPECT_EQ(PruneLimit(HistogramMetric::kChiSquare, unusable, 1.0).For(0.0f), PruneLimit::kNoLimit);
+  EXPECT_FALSE(Prunes(far, PruneLimit(HistogramMetric::kChiSquare, unusable, 1.0), 0.0f));
 }
 
 }  // namespace
