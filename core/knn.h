@@ -4,7 +4,8 @@
 // branches and is compiled for AVX-512 and AVX2 too (chosen at run time), so it vectorises, and
 // a vector of clips is looked at one by one only when one of them would enter the result. Before
 // their distances, rows are screened by a lower bound computed from 8-bit codes of their bins
-// (core/internal/knn_bound.h), which skips most of them without changing any result. Results
+// (core/internal/knn_bound.h), which skips rows that cannot enter without changing any result
+// (how many depends on the data: most when many clips share the query's histogram). Results
 // are sorted by (distance, id): equal distances are broken by the smaller id, so results are
 // deterministic.
 //
@@ -83,7 +84,7 @@ class HistogramIndex {
   const float* Slot(std::size_t row) const;
 
   // ceil(ids_.size() / kGroupRows) groups, as blocks of kBlockRows * 8 floats and as
-  // kGroupRows * 8 codes; each bin of a block, and each group, on its own cache line
+  // kGroupRows * 8 codes; each bin of a block, and of a group, on its own cache line
   std::vector<float, internal::CacheLineAllocator<float>> blocks_;
   std::vector<std::uint8_t, internal::CacheLineAllocator<std::uint8_t>> codes_;
   double largest_row_sum_ = 0;     // of the bins of any row added (since the last compaction)

@@ -7,8 +7,8 @@ namespace motionq::internal {
 namespace {
 
 constexpr double kCodeScale = 255;
-// The kernels' float distances are within a few units in the last place (2^-24) of the real
-// ones the bound is derived for; these margins are a hundred times that.
+// The kernels' float distances are within a few units in the last place (2^-24, 6e-8) of the
+// real ones the bound is derived for; these margins are far wider.
 constexpr double kRelativeMargin = 1e-4;
 
 // The smallest sum of `bins` capped terms that implies an L1 distance of at least `l1` over them.
