@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -215,23 +216,22 @@ class NearestSelector {
   float worst_ = std::numeric_limits<float>::infinity();  // the k-th best once full
 };
 
-template <int kBytes>
-[[gnu::always_inline]] inline bool AnyByte(const std::int8_t* mask) {
-  static_assert(kBytes % sizeof(std::uint32_t) == 0);
-  std::uint32_t words[kBytes / sizeof(std::uint32_t)];
+// Whether any of the kBytes bytes at `mask` is non-zero, read a word at a time.
+template <std::size_t kBytes>
+[[gnu::always_inline]] inline bool AnySet(const void* mask) {
+  using Word =
+      std::conditional_t<kBytes % sizeof(std::uint64_t) == 0, std::uint64_t, std::uint32_t>;
+  static_assert(kBytes % sizeof(Word) == 0);
+  Word words[kBytes / sizeof(Word)];
   std::memcpy(words, mask, sizeof words);
-  std::uint32_t any = 0;
-  for (std::uint32_t word : words) any |= word;
+  Word any = 0;
+  for (Word word : words) any |= word;
   return any != 0;
 }
 
 template <typename Mask>
 [[gnu::always_inline]] inline bool AnyLane(Mask mask) {
-  std::uint64_t words[sizeof mask / sizeof(std::uint64_t)];
-  std::memcpy(words, &mask, sizeof mask);
-  std::uint64_t any = 0;
-  for (std::uint64_t word : words) any |= word;
-  return any != 0;
+  return AnySet<sizeof mask>(&mask);
 }
 
 // The rows of the index as a kernel reads them.
@@ -269,7 +269,7 @@ template <HistogramMetric kMetric, int kWidth, int kActive = kBins>
     std::memcpy(quarters, &left, sizeof quarters);
     const std::size_t end = std::min(store.rows, group + 4 * kWidth);
     for (std::size_t first = group; first < end; first += kWidth) {
-      if (!AnyByte<kWidth>(quarters[(first - group) / kWidth])) continue;
+      if (!AnySet<kWidth>(quarters[(first - group) / kWidth])) continue;
       const float* lanes =
           store.blocks + first / kBlockRows * (kBlockRows * kBins) + first % kBlockRows;
       const Lanes<kWidth> d = BlockDistances<kMetric, kActive, kWidth>(lanes, query, offset);
@@ -403,10 +403,13 @@ const float* HistogramIndex::Slot(std::size_t row) const {
 void HistogramIndex::WriteRow(std::size_t row, const float* bins) {
   float* slot = Slot(row);
   std::uint8_t* code = codes_.data() + (row / kGroupRows) * kGroupRows * kBins + row % kGroupRows;
+  double sum = 0;
   for (int b = 0; b < kBins; ++b) {
     slot[b * kBlockRows] = bins ? bins[b] : kNaN;
     code[b * kGroupRows] = internal::BinCode(slot[b * kBlockRows]);
+    if (bins) sum += bins[b];
   }
+  largest_row_sum_ = std::max(largest_row_sum_, sum);
 }
 
 void HistogramIndex::AppendRow(std::int64_t id) {
@@ -419,14 +422,12 @@ void HistogramIndex::AppendRow(std::int64_t id) {
 
 absl::Status HistogramIndex::Add(std::int64_t id, const Histogram& histogram) {
   float bins[kBins];
-  double sum = 0;
   for (int b = 0; b < kBins; ++b) {
     if (!(histogram[b] >= 0 && std::isfinite(histogram[b]))) {
       return absl::InvalidArgumentError(absl::StrCat(
           "histogram ", id, ": bin ", b, " is ", histogram[b], ", expected a finite value >= 0"));
     }
     bins[b] = static_cast<float>(histogram[b]);
-    sum += bins[b];
   }
   const std::size_t row = LowerBound(id);
   if (row < ids_.size() && ids_[row] == id) {
@@ -443,7 +444,6 @@ absl::Status HistogramIndex::Add(std::int64_t id, const Histogram& histogram) {
     ids_[row] = id;
   }
   WriteRow(row, bins);
-  largest_row_sum_ = std::max(largest_row_sum_, sum);
   return absl::OkStatus();
 }
 
@@ -458,13 +458,11 @@ absl::Status HistogramIndex::Remove(std::int64_t id) {
 
 void HistogramIndex::Compact() {
   std::size_t kept = 0;
-  largest_row_sum_ = 0;
+  largest_row_sum_ = 0;  // WriteRow takes it up again from the rows kept
   for (std::size_t row = 0; row < ids_.size(); ++row) {
     if (IsRemoved(row)) continue;
     float bins[kBins];
-    double sum = 0;
-    for (int b = 0; b < kBins; ++b) sum += bins[b] = Slot(row)[b * kBlockRows];
-    largest_row_sum_ = std::max(largest_row_sum_, sum);
+    for (int b = 0; b < kBins; ++b) bins[b] = Slot(row)[b * kBlockRows];
     ids_[kept] = ids_[row];
     WriteRow(kept++, bins);
   }

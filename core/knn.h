@@ -77,8 +77,9 @@ class HistogramIndex {
   std::size_t LowerBound(std::int64_t id) const;
   std::optional<std::size_t> LiveRow(std::int64_t id) const;  // the row of a stored id
   bool IsRemoved(std::size_t row) const;
-  void WriteRow(std::size_t row, const float* bins);  // bins[b] for b < 8, or NaN when null
-  void AppendRow(std::int64_t id);                    // a NaN row
+  // bins[b] for b < 8, or NaN when null; also its codes, and largest_row_sum_
+  void WriteRow(std::size_t row, const float* bins);
+  void AppendRow(std::int64_t id);  // a NaN row
   void Compact();
   float* Slot(std::size_t row);  // bin 0 of `row`; bin b is at Slot(row)[b * kBlockRows]
   const float* Slot(std::size_t row) const;

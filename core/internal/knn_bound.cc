@@ -32,10 +32,7 @@ PruneLimit::PruneLimit(HistogramMetric metric, const float (&query)[kSymbolCount
     if (!(query[b] >= 0 && std::isfinite(query[b]))) enabled_ = false;
     query_codes_[b] = BinCode(query[b]);
     sums_ += query[b];
-    if (metric == HistogramMetric::kChiSquare && query[b] == 0) {
-      zero_bins_[b] = 0xff;
-      ++zero_bin_count_;
-    }
+    if (metric == HistogramMetric::kChiSquare && query[b] == 0) ++zero_bin_count_;
   }
   if (!std::isfinite(sums_)) enabled_ = false;
 }

@@ -38,8 +38,6 @@ class PruneLimit {
 
   // The query's bin codes, as BinCode gives them.
   const std::uint8_t (&query_codes() const)[kSymbolCount] { return query_codes_; }
-  // 0xff for the bins whose terms Z sums (chi-square's, where the query is 0), else 0.
-  const std::uint8_t (&zero_bins() const)[kSymbolCount] { return zero_bins_; }
 
   // A row whose B is at least `all`, or whose Z is at least `zero_bins`, has a distance of at
   // least `threshold` (the scan's k-th best distance so far; squared for L2) also as the kernels
@@ -56,7 +54,6 @@ class PruneLimit {
   double sums_ = 0;  // largest_row_sum + the query's bin sum
   int zero_bin_count_ = 0;
   std::uint8_t query_codes_[kSymbolCount] = {};
-  std::uint8_t zero_bins_[kSymbolCount] = {};
 };
 
 }  // namespace motionq::internal

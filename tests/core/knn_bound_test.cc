@@ -14,14 +14,16 @@ namespace {
 
 using Bins = float[kSymbolCount];
 
-// B and Z as core/internal/knn_bound.h defines them, against the limits for `threshold`.
-bool Prunes(const Bins& row, const PruneLimit& limit, float threshold) {
+// B and Z (chi-square's, over the bins where the query is 0) as core/internal/knn_bound.h defines
+// them, against the limits for `threshold`.
+bool Prunes(const Bins& row, const Bins& query, HistogramMetric metric, const PruneLimit& limit,
+            float threshold) {
   int all = 0, zero_bins = 0;
   for (int b = 0; b < kSymbolCount; ++b) {
     const int distance = std::abs(BinCode(row[b]) - limit.query_codes()[b]);
     const int term = std::min(std::max(distance, 1), PruneLimit::kBinCap);
     all += term;
-    if (limit.zero_bins()[b]) zero_bins += term;
+    if (metric == HistogramMetric::kChiSquare && query[b] == 0) zero_bins += term;
   }
   const PruneLimit::Limits limits = limit.For(threshold);
   return all >= limits.all || zero_bins >= limits.zero_bins;
@@ -83,7 +85,7 @@ TEST(KnnBoundTest, NeverPrunesARowBelowTheThreshold) {
       const double distance = ScanDistance(row, query, metric);
       // A threshold just above the row's distance, which the row must not be pruned at.
       const float above = std::nextafter(static_cast<float>(distance * (1 + 1e-6) + 1e-7), 1e9f);
-      ASSERT_FALSE(Prunes(row, limit, above))
+      ASSERT_FALSE(Prunes(row, query, metric, limit, above))
           << HistogramMetricName(metric) << " trial " << trial << " distance " << distance;
     }
   }
@@ -95,14 +97,16 @@ TEST(KnnBoundTest, PrunesFarRowsAndNothingForAnUnusableQueryOrThreshold) {
   for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
                                  HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
     const PruneLimit limit(metric, query, 1.0);
-    EXPECT_TRUE(Prunes(far, limit, 0.001f)) << HistogramMetricName(metric);
-    EXPECT_FALSE(Prunes(far, limit, std::numeric_limits<float>::infinity()));
+    EXPECT_TRUE(Prunes(far, query, metric, limit, 0.001f)) << HistogramMetricName(metric);
+    EXPECT_FALSE(Prunes(far, query, metric, limit, std::numeric_limits<float>::infinity()));
   }
   Bins unusable = {0.5f, 0.5f, 0, 0, 0, 0, 0, 0};
   unusable[3] = -0.25f;
-  EXPECT_FALSE(Prunes(far, PruneLimit(HistogramMetric::kL1, unusable, 1.0), 0.0f));
+  EXPECT_FALSE(Prunes(far, unusable, HistogramMetric::kL1,
+                      PruneLimit(HistogramMetric::kL1, unusable, 1.0), 0.0f));
   unusable[3] = std::numeric_limits<float>::infinity();
-  EXPECT_FALSE(Prunes(far, PruneLimit(HistogramMetric::kChiSquare, unusable, 1.0), 0.0f));
+  EXPECT_FALSE(Prunes(far, unusable, HistogramMetric::kChiSquare,
+                      PruneLimit(HistogramMetric::kChiSquare, unusable, 1.0), 0.0f));
 }
 
 }  // namespace
