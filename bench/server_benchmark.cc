@@ -112,10 +112,10 @@ void Check(const absl::Status& status, const char* what) {
 }
 
 // Random clips of 10..40 windows whose features the codebook quantizes, as uploads would be.
-void Populate(MotionEngine& engine, int clips, const std::string& asf) {
+void Populate(engine::MotionEngine& engine, int clips, const std::string& asf) {
   auto skeleton = ParseAsf(asf);
   Check(skeleton.status(), "ParseAsf");
-  auto skeleton_id = engine.store().PutSkeleton({"bench", asf, ChannelLayoutOf(*skeleton)});
+  auto skeleton_id = engine.store().PutSkeleton({"bench", asf, engine::ChannelLayoutOf(*skeleton)});
   Check(skeleton_id.status(), "PutSkeleton");
   const auto codebook = engine.codebook();
   const FeatureConfig& config = codebook->codebook.features();
@@ -324,7 +324,7 @@ int Run(const Flags& flags) {
   // The same searches straight on the engine: what the server adds to gRPC's own cost.
   const auto engine_search = [&](Rerank rerank) -> Call {
     return [&, rerank](std::mt19937& random) {
-      SearchParams params;
+      engine::SearchParams params;
       params.rerank = rerank;
       auto result = (*server)->engine().SearchById(
           std::uniform_int_distribution<std::int64_t>(1, clip_count)(random), params);
@@ -332,7 +332,7 @@ int Run(const Flags& flags) {
     };
   };
   std::printf("\n%d clips indexed; top_k 10, chi-square\n", static_cast<int>(clip_count));
-  std::printf("%-52s %9s %9s\n", "in-process MotionEngine::SearchById (no gRPC)", "p50 us",
+  std::printf("%-52s %9s %9s\n", "in-process engine::MotionEngine::SearchById (no gRPC)", "p50 us",
               "p99 us");
   const int rounds = std::max(1, static_cast<int>(flags.seconds + 0.5));
   const std::vector<Latency> in_process =

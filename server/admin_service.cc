@@ -13,7 +13,7 @@ grpc::Status AdminServiceImpl::TrainCodebook(grpc::ServerContext* context,
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         "restarts and max_iterations must be at most 10000");
   }
-  TrainParams params;
+  engine::TrainParams params;
   params.filter = StorageFilterFromProto(request->filter());
   params.seed = request->seed();
   params.restarts = static_cast<int>(request->restarts());

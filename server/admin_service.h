@@ -4,14 +4,14 @@
 #ifndef MOTIONQ_SERVER_ADMIN_SERVICE_H_
 #define MOTIONQ_SERVER_ADMIN_SERVICE_H_
 
+#include "engine/motion_engine.h"
 #include "motionq/v1/admin.grpc.pb.h"
-#include "server/motion_engine.h"
 
 namespace motionq::server {
 
 class AdminServiceImpl final : public v1::AdminService::Service {
  public:
-  explicit AdminServiceImpl(MotionEngine* engine) : engine_(*engine) {}
+  explicit AdminServiceImpl(engine::MotionEngine* engine) : engine_(*engine) {}
 
   grpc::Status TrainCodebook(grpc::ServerContext* context, const v1::TrainCodebookRequest* request,
                              v1::TrainCodebookResponse* response) override;
@@ -19,7 +19,7 @@ class AdminServiceImpl final : public v1::AdminService::Service {
                         v1::GetStatsResponse* response) override;
 
  private:
-  MotionEngine& engine_;
+  engine::MotionEngine& engine_;
 };
 
 }  // namespace motionq::server

@@ -30,12 +30,12 @@ grpc::Status IngestServiceImpl::UploadClip(grpc::ServerContext* context,
                                            grpc::ServerReader<v1::UploadClipRequest>* stream,
                                            v1::UploadClipResponse* response) {
   v1::ClipMetadata metadata;
-  ClipLabels labels;
+  engine::ClipLabels labels;
   // Labels are checked as soon as the metadata is in, before megabytes of AMC are read.
   const auto check_labels = [&labels](const v1::ClipMetadata& metadata) {
     labels = {metadata.name(), metadata.label(), metadata.subject(),
               TagsFromProto(metadata.tags())};
-    return ValidateClipLabels(labels);
+    return engine::ValidateClipLabels(labels);
   };
   auto clip = internal::ReceiveClip<v1::UploadClipRequest>(
       context, stream, engine_, /*for_storage=*/true, &metadata, check_labels);
@@ -75,7 +75,7 @@ grpc::Status IngestServiceImpl::ListClips(grpc::ServerContext* context,
   auto listing = engine_.ListClips(StorageFilterFromProto(request->filter()), *after_id,
                                    static_cast<int>(page_size));
   if (!listing.ok()) return ToGrpcStatus(listing.status());
-  for (const ClipDetails& clip : listing->clips) ToProto(clip, response->add_clips());
+  for (const engine::ClipDetails& clip : listing->clips) ToProto(clip, response->add_clips());
   response->set_next_page_token(PageTokenOf(listing->next_after_id));
   return grpc::Status::OK;
 }

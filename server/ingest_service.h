@@ -5,14 +5,14 @@
 #ifndef MOTIONQ_SERVER_INGEST_SERVICE_H_
 #define MOTIONQ_SERVER_INGEST_SERVICE_H_
 
+#include "engine/motion_engine.h"
 #include "motionq/v1/ingest.grpc.pb.h"
-#include "server/motion_engine.h"
 
 namespace motionq::server {
 
 class IngestServiceImpl final : public v1::IngestService::Service {
  public:
-  explicit IngestServiceImpl(MotionEngine* engine) : engine_(*engine) {}
+  explicit IngestServiceImpl(engine::MotionEngine* engine) : engine_(*engine) {}
 
   grpc::Status RegisterSkeleton(grpc::ServerContext* context,
                                 const v1::RegisterSkeletonRequest* request,
@@ -28,7 +28,7 @@ class IngestServiceImpl final : public v1::IngestService::Service {
                           v1::DeleteClipResponse* response) override;
 
  private:
-  MotionEngine& engine_;
+  engine::MotionEngine& engine_;
 };
 
 }  // namespace motionq::server

@@ -28,7 +28,7 @@ void ToProto(std::span<const SymbolRun> runs,
   }
 }
 
-void ToProto(const ClipDetails& clip, v1::ClipSummary* proto) {
+void ToProto(const engine::ClipDetails& clip, v1::ClipSummary* proto) {
   const storage::ClipRecord& record = clip.record;
   proto->set_clip_id(record.id);
   proto->set_name(record.metadata.name);
@@ -49,9 +49,10 @@ void ToProto(const ClipDetails& clip, v1::ClipSummary* proto) {
   proto->set_window_count(static_cast<std::uint32_t>(record.window_count));
 }
 
-void ToProto(const SearchResult& result, const SearchParams& params, v1::SearchResponse* proto) {
+void ToProto(const engine::SearchResult& result, const engine::SearchParams& params,
+             v1::SearchResponse* proto) {
   proto->mutable_hits()->Reserve(static_cast<int>(result.hits.size()));
-  for (const SearchHitResult& hit : result.hits) {
+  for (const engine::SearchHitResult& hit : result.hits) {
     v1::SearchHit* out = proto->add_hits();
     out->set_clip_id(hit.clip->clip_id);
     out->set_name(hit.clip->name);
@@ -67,8 +68,8 @@ void ToProto(const SearchResult& result, const SearchParams& params, v1::SearchR
   ToProto(result.query_runs, proto->mutable_query_symbols());
 }
 
-Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
-  Tags out;
+storage::Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
+  storage::Tags out;
   out.reserve(tags.size());
   for (const v1::Tag& tag : tags) out.emplace_back(tag.key(), tag.value());
   return out;
@@ -82,8 +83,8 @@ storage::ClipFilter StorageFilterFromProto(const v1::ClipFilter& filter) {
   return out;
 }
 
-IndexFilter IndexFilterFromProto(const v1::ClipFilter& filter) {
-  IndexFilter out;
+search::IndexFilter IndexFilterFromProto(const v1::ClipFilter& filter) {
+  search::IndexFilter out;
   if (!filter.label().empty()) out.label = filter.label();
   if (!filter.subject().empty()) out.subject = filter.subject();
   out.tags = TagsFromProto(filter.tags());
@@ -146,8 +147,8 @@ v1::Rerank RerankToProto(Rerank rerank) {
   return v1::RERANK_UNSPECIFIED;
 }
 
-absl::StatusOr<SearchParams> SearchParamsFromProto(const v1::SearchOptions& options) {
-  SearchParams params;
+absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptions& options) {
+  engine::SearchParams params;
   params.k = options.top_k() == 0
                  ? kDefaultTopK
                  : static_cast<int>(std::min<std::uint32_t>(options.top_k(), kMaxTopK));

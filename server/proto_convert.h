@@ -13,10 +13,10 @@
 #include "core/histogram_distance.h"
 #include "core/retrieval.h"
 #include "core/symbol.h"
+#include "engine/motion_engine.h"
 #include "motionq/v1/common.pb.h"
 #include "motionq/v1/query.pb.h"
-#include "server/histogram_index.h"
-#include "server/motion_engine.h"
+#include "search/clip_index.h"
 #include "storage/motion_store.h"
 
 namespace motionq::server {
@@ -24,12 +24,13 @@ namespace motionq::server {
 void ToProto(const Histogram& histogram, v1::Histogram* proto);
 void ToProto(std::span<const SymbolRun> runs,
              google::protobuf::RepeatedPtrField<v1::SymbolRun>* proto);
-void ToProto(const ClipDetails& clip, v1::ClipSummary* proto);
-void ToProto(const SearchResult& result, const SearchParams& params, v1::SearchResponse* proto);
+void ToProto(const engine::ClipDetails& clip, v1::ClipSummary* proto);
+void ToProto(const engine::SearchResult& result, const engine::SearchParams& params,
+             v1::SearchResponse* proto);
 
-Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags);
+storage::Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags);
 storage::ClipFilter StorageFilterFromProto(const v1::ClipFilter& filter);
-IndexFilter IndexFilterFromProto(const v1::ClipFilter& filter);
+search::IndexFilter IndexFilterFromProto(const v1::ClipFilter& filter);
 
 absl::StatusOr<HistogramMetric> MetricFromProto(v1::Metric metric);
 v1::Metric MetricToProto(HistogramMetric metric);
@@ -37,7 +38,7 @@ absl::StatusOr<Rerank> RerankFromProto(v1::Rerank rerank);
 v1::Rerank RerankToProto(Rerank rerank);
 
 // Defaults and caps applied: top_k 0 -> 10, at most 1000.
-absl::StatusOr<SearchParams> SearchParamsFromProto(const v1::SearchOptions& options);
+absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptions& options);
 
 // Page tokens are the decimal id of the last clip of the previous page; "" is the start.
 std::string PageTokenOf(std::int64_t after_id);

@@ -8,7 +8,7 @@ namespace motionq::server {
 
 namespace {
 
-grpc::Status AnswerSearchById(MotionEngine& engine, const v1::SearchByIdRequest& request,
+grpc::Status AnswerSearchById(engine::MotionEngine& engine, const v1::SearchByIdRequest& request,
                               v1::SearchResponse* response) {
   auto params = SearchParamsFromProto(request.options());
   if (!params.ok()) return ToGrpcStatus(params.status());
@@ -32,7 +32,7 @@ grpc::Status QueryServiceImpl::SearchByExample(
     grpc::ServerContext* context, grpc::ServerReader<v1::SearchByExampleRequest>* stream,
     v1::SearchResponse* response) {
   v1::ExampleMetadata metadata;
-  SearchParams params;
+  engine::SearchParams params;
   const auto check_options = [&params](const v1::ExampleMetadata& metadata) {
     auto parsed = SearchParamsFromProto(metadata.options());
     if (!parsed.ok()) return parsed.status();

@@ -10,8 +10,8 @@
 #ifndef MOTIONQ_SERVER_QUERY_SERVICE_H_
 #define MOTIONQ_SERVER_QUERY_SERVICE_H_
 
+#include "engine/motion_engine.h"
 #include "motionq/v1/query.grpc.pb.h"
-#include "server/motion_engine.h"
 
 namespace motionq::server {
 
@@ -20,7 +20,7 @@ using QueryServiceBase = v1::QueryService::WithCallbackMethod_SearchById<v1::Que
 
 class QueryServiceImpl final : public QueryServiceBase {
  public:
-  explicit QueryServiceImpl(MotionEngine* engine) : engine_(*engine) {}
+  explicit QueryServiceImpl(engine::MotionEngine* engine) : engine_(*engine) {}
 
   grpc::ServerUnaryReactor* SearchById(grpc::CallbackServerContext* context,
                                        const v1::SearchByIdRequest* request,
@@ -30,7 +30,7 @@ class QueryServiceImpl final : public QueryServiceBase {
                                v1::SearchResponse* response) override;
 
  private:
-  MotionEngine& engine_;
+  engine::MotionEngine& engine_;
 };
 
 }  // namespace motionq::server

@@ -32,7 +32,7 @@ absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const Server
   if (options.max_concurrent_uploads < 1) {
     return absl::InvalidArgumentError("max_concurrent_uploads must be at least 1");
   }
-  MOTIONQ_ASSIGN_OR_RETURN(server->engine_, MotionEngine::Open(options.engine));
+  MOTIONQ_ASSIGN_OR_RETURN(server->engine_, engine::MotionEngine::Open(options.engine));
   server->ingest_ = std::make_unique<IngestServiceImpl>(server->engine_.get());
   server->query_ = std::make_unique<QueryServiceImpl>(server->engine_.get());
   server->admin_ = std::make_unique<AdminServiceImpl>(server->engine_.get());

@@ -21,10 +21,10 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "engine/motion_engine.h"
 #include "server/admin_service.h"
 #include "server/guarded_services.h"
 #include "server/ingest_service.h"
-#include "server/motion_engine.h"
 #include "server/query_service.h"
 #include "server/rpc_log.h"
 #include "server/security.h"
@@ -35,7 +35,7 @@ namespace motionq::server {
 struct ServerOptions {
   // host:port; port 0 lets the OS choose (see MotionqServer::port).
   std::string listen = "127.0.0.1:50051";
-  EngineOptions engine;
+  engine::EngineOptions engine;
   // TLS, tokens and --insecure (server/security.h).
   SecurityOptions security;
   // Clip streams (UploadClip, SearchByExample) handled at once; more get RESOURCE_EXHAUSTED.
@@ -57,14 +57,14 @@ class MotionqServer {
   void Shutdown(std::chrono::milliseconds grace);
   void Wait();
 
-  MotionEngine& engine() { return *engine_; }
+  engine::MotionEngine& engine() { return *engine_; }
 
  private:
   MotionqServer() = default;
 
   std::string host_;
   int port_ = 0;
-  std::unique_ptr<MotionEngine> engine_;
+  std::unique_ptr<engine::MotionEngine> engine_;
   std::unique_ptr<IngestServiceImpl> ingest_;
   std::unique_ptr<QueryServiceImpl> query_;
   std::unique_ptr<AdminServiceImpl> admin_;

@@ -119,7 +119,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(
     values[name] = {value, "--" + name};
   }
 
-  EngineOptions& engine = config.server.engine;
+  engine::EngineOptions& engine = config.server.engine;
   engine.db_path = "./motionq.db";
   engine.default_codebook_path = DefaultCodebookPath();
   for (const auto& [name, entry] : values) {

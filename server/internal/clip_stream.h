@@ -18,7 +18,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "core/status.h"
-#include "server/motion_engine.h"
+#include "engine/motion_engine.h"
 
 namespace motionq::server::internal {
 
@@ -37,9 +37,9 @@ using MetadataOf = std::decay_t<decltype(std::declval<const Request&>().metadata
 // Reads the whole stream. `metadata` receives the first message's metadata, which
 // `check_metadata` vets before any AMC chunk is read.
 template <typename Request>
-absl::StatusOr<AssembledClip> ReceiveClip(
+absl::StatusOr<engine::AssembledClip> ReceiveClip(
     grpc::ServerContext* context, grpc::ServerReaderInterface<Request>* stream,
-    MotionEngine& engine, bool for_storage, MetadataOf<Request>* metadata,
+    engine::MotionEngine& engine, bool for_storage, MetadataOf<Request>* metadata,
     const std::function<absl::Status(const MetadataOf<Request>&)>& check_metadata) {
   using Metadata = MetadataOf<Request>;
   Request request;
@@ -54,7 +54,7 @@ absl::StatusOr<AssembledClip> ReceiveClip(
   *metadata = std::move(*request.mutable_metadata());
   MOTIONQ_RETURN_IF_ERROR(check_metadata(*metadata));
 
-  std::shared_ptr<const ResolvedSkeleton> skeleton;
+  std::shared_ptr<const engine::ResolvedSkeleton> skeleton;
   switch (metadata->skeleton_case()) {
     case Metadata::kSkeletonId: {
       MOTIONQ_ASSIGN_OR_RETURN(skeleton, engine.SkeletonById(metadata->skeleton_id()));
@@ -68,7 +68,7 @@ absl::StatusOr<AssembledClip> ReceiveClip(
       return absl::InvalidArgumentError("metadata must give skeleton_id or asf_text");
   }
   MOTIONQ_ASSIGN_OR_RETURN(
-      ClipAssembler assembler,
+      engine::ClipAssembler assembler,
       engine.StartClip(std::move(skeleton), metadata->name(), metadata->fps(), for_storage));
 
   for (int message = 2;; ++message) {

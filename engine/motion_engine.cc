@@ -1,4 +1,4 @@
-#include "server/motion_engine.h"
+#include "engine/motion_engine.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +13,12 @@
 #include "core/status.h"
 #include "core/window_features.h"
 
-namespace motionq::server {
+namespace motionq::engine {
 namespace {
+
+using search::IndexedClipInfo;
+using search::IndexHit;
+using search::IndexSearch;
 
 constexpr std::size_t kMaxNameBytes = 256;
 constexpr double kMaxFps = 10000;
@@ -577,4 +581,4 @@ absl::StatusOr<EngineStats> MotionEngine::GetStats() {
   return stats;
 }
 
-}  // namespace motionq::server
+}  // namespace motionq::engine

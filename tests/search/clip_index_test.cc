@@ -1,4 +1,4 @@
-#include "server/histogram_index.h"
+#include "search/clip_index.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "core/histogram_distance.h"
 
-namespace motionq::server {
+namespace motionq::search {
 namespace {
 
 Histogram RandomHistogram(std::mt19937& random) {
@@ -55,7 +55,7 @@ TEST(HistogramIndexTest, SearchMatchesBruteForceThroughUpsertsAndRemovals) {
   for (int id = 1; id <= 200; ++id) {
     clips.push_back(Clip(id, RandomHistogram(random), id % 3 == 0 ? "walk" : "run"));
   }
-  SharedHistogramIndex index;
+  ClipIndex index;
   index.Reset(1, clips);
   EXPECT_EQ(index.size(), 200u);
   EXPECT_EQ(index.codebook_version(), 1);
@@ -90,7 +90,7 @@ TEST(HistogramIndexTest, SearchMatchesBruteForceThroughUpsertsAndRemovals) {
 
 TEST(HistogramIndexTest, OwnHistogramIsAtDistanceZeroAndCanBeExcluded) {
   std::mt19937 random(1);
-  SharedHistogramIndex index;
+  ClipIndex index;
   for (int id = 1; id <= 10; ++id) index.Upsert(Clip(id, RandomHistogram(random)));
   const Histogram own = index.Find(4)->histogram;
   IndexSearch search{own, 3, HistogramMetric::kChiSquare, {}, std::nullopt};
@@ -104,7 +104,7 @@ TEST(HistogramIndexTest, OwnHistogramIsAtDistanceZeroAndCanBeExcluded) {
 }
 
 TEST(HistogramIndexTest, TagFilterNeedsEveryTag) {
-  SharedHistogramIndex index;
+  ClipIndex index;
   Histogram flat;
   flat.fill(1.0 / kSymbolCount);
   IndexedClipInfo a = Clip(1, flat);
@@ -120,7 +120,7 @@ TEST(HistogramIndexTest, TagFilterNeedsEveryTag) {
 }
 
 TEST(HistogramIndexTest, ConcurrentReadersAndWritersKeepTheIndexConsistent) {
-  SharedHistogramIndex index;
+  ClipIndex index;
   std::mt19937 seed_random(3);
   for (int id = 1; id <= 1000; ++id) index.Upsert(Clip(id, RandomHistogram(seed_random)));
   std::atomic<bool> stop{false};
@@ -153,4 +153,4 @@ TEST(HistogramIndexTest, ConcurrentReadersAndWritersKeepTheIndexConsistent) {
 }
 
 }  // namespace
-}  // namespace motionq::server
+}  // namespace motionq::search

@@ -5,8 +5,8 @@
 // Not thread-safe: one producer (the upload's RPC thread) calls Append and Finish. Chunks are
 // shared, so the producer may go on reading a chunk it has appended. The worker is joined by
 // Finish, or by the destructor, which drops whatever is still queued.
-#ifndef MOTIONQ_SERVER_INTERNAL_AMC_ENCODING_THREAD_H_
-#define MOTIONQ_SERVER_INTERNAL_AMC_ENCODING_THREAD_H_
+#ifndef MOTIONQ_ENGINE_INTERNAL_AMC_ENCODING_THREAD_H_
+#define MOTIONQ_ENGINE_INTERNAL_AMC_ENCODING_THREAD_H_
 
 #include <condition_variable>
 #include <deque>
@@ -19,7 +19,7 @@
 #include "absl/status/statusor.h"
 #include "storage/raw_amc_encoder.h"
 
-namespace motionq::server::internal {
+namespace motionq::engine::internal {
 
 class AmcEncodingThread {
  public:
@@ -45,6 +45,6 @@ class AmcEncodingThread {
   std::thread worker_;
 };
 
-}  // namespace motionq::server::internal
+}  // namespace motionq::engine::internal
 
-#endif  // MOTIONQ_SERVER_INTERNAL_AMC_ENCODING_THREAD_H_
+#endif  // MOTIONQ_ENGINE_INTERNAL_AMC_ENCODING_THREAD_H_

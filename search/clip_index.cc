@@ -1,10 +1,10 @@
-#include "server/histogram_index.h"
+#include "search/clip_index.h"
 
 #include <algorithm>
 #include <functional>
 #include <mutex>
 
-namespace motionq::server {
+namespace motionq::search {
 
 bool IndexFilter::Matches(const IndexedClipInfo& clip) const {
   if (label && clip.label != *label) return false;
@@ -15,13 +15,12 @@ bool IndexFilter::Matches(const IndexedClipInfo& clip) const {
   return true;
 }
 
-std::shared_lock<std::shared_mutex> SharedHistogramIndex::ReaderLock() const {
+std::shared_lock<std::shared_mutex> ClipIndex::ReaderLock() const {
   { std::lock_guard gate(writer_gate_); }
   return std::shared_lock(mutex_);
 }
 
-void SharedHistogramIndex::Reset(std::int64_t codebook_version,
-                                 std::vector<IndexedClipInfo> clips) {
+void ClipIndex::Reset(std::int64_t codebook_version, std::vector<IndexedClipInfo> clips) {
   std::lock_guard gate(writer_gate_);
   std::unique_lock lock(mutex_);
   codebook_version_ = codebook_version;
@@ -35,20 +34,20 @@ void SharedHistogramIndex::Reset(std::int64_t codebook_version,
   for (auto& clip : clips) UpsertLocked(std::move(clip));
 }
 
-void SharedHistogramIndex::UpsertLocked(IndexedClipInfo clip) {
+void ClipIndex::UpsertLocked(IndexedClipInfo clip) {
   const std::int64_t id = clip.clip_id;
   histograms_.Remove(id).IgnoreError();               // NotFound for a new clip: nothing to replace
   histograms_.Add(id, clip.histogram).IgnoreError();  // finite (quantized), and absent now
   clips_.insert_or_assign(id, std::make_shared<const IndexedClipInfo>(std::move(clip)));
 }
 
-void SharedHistogramIndex::Upsert(IndexedClipInfo clip) {
+void ClipIndex::Upsert(IndexedClipInfo clip) {
   std::lock_guard gate(writer_gate_);
   std::unique_lock lock(mutex_);
   UpsertLocked(std::move(clip));
 }
 
-bool SharedHistogramIndex::Remove(std::int64_t clip_id) {
+bool ClipIndex::Remove(std::int64_t clip_id) {
   std::lock_guard gate(writer_gate_);
   std::unique_lock lock(mutex_);
   if (clips_.erase(clip_id) == 0) return false;
@@ -56,14 +55,14 @@ bool SharedHistogramIndex::Remove(std::int64_t clip_id) {
   return true;
 }
 
-std::shared_ptr<const IndexedClipInfo> SharedHistogramIndex::Find(std::int64_t clip_id) const {
+std::shared_ptr<const IndexedClipInfo> ClipIndex::Find(std::int64_t clip_id) const {
   std::shared_lock lock = ReaderLock();
   auto it = clips_.find(clip_id);
   if (it == clips_.end()) return nullptr;
   return it->second;
 }
 
-std::vector<IndexHit> SharedHistogramIndex::Search(const IndexSearch& search) const {
+std::vector<IndexHit> ClipIndex::Search(const IndexSearch& search) const {
   // Rows are floats: round the query the same way so that a clip's own histogram is at
   // distance exactly 0.
   Histogram query;
@@ -84,14 +83,14 @@ std::vector<IndexHit> SharedHistogramIndex::Search(const IndexSearch& search) co
   return hits;
 }
 
-std::size_t SharedHistogramIndex::size() const {
+std::size_t ClipIndex::size() const {
   std::shared_lock lock = ReaderLock();
   return clips_.size();
 }
 
-std::int64_t SharedHistogramIndex::codebook_version() const {
+std::int64_t ClipIndex::codebook_version() const {
   std::shared_lock lock = ReaderLock();
   return codebook_version_;
 }
 
-}  // namespace motionq::server
+}  // namespace motionq::search

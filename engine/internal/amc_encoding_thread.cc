@@ -1,8 +1,8 @@
-#include "server/internal/amc_encoding_thread.h"
+#include "engine/internal/amc_encoding_thread.h"
 
 #include <utility>
 
-namespace motionq::server::internal {
+namespace motionq::engine::internal {
 
 AmcEncodingThread::AmcEncodingThread(storage::RawAmcEncoder encoder)
     : encoder_(std::move(encoder)), worker_([this] { Run(); }) {}
@@ -53,4 +53,4 @@ void AmcEncodingThread::Run() {
   }
 }
 
-}  // namespace motionq::server::internal
+}  // namespace motionq::engine::internal

@@ -16,8 +16,8 @@
 // layer's codes for database trouble.
 //
 // Thread safety: every public method may be called from any number of threads.
-#ifndef MOTIONQ_SERVER_MOTION_ENGINE_H_
-#define MOTIONQ_SERVER_MOTION_ENGINE_H_
+#ifndef MOTIONQ_ENGINE_MOTION_ENGINE_H_
+#define MOTIONQ_ENGINE_MOTION_ENGINE_H_
 
 #include <cstdint>
 #include <memory>
@@ -37,11 +37,11 @@
 #include "core/quantization.h"
 #include "core/retrieval.h"
 #include "core/skeleton.h"
-#include "server/histogram_index.h"
-#include "server/internal/amc_encoding_thread.h"
+#include "engine/internal/amc_encoding_thread.h"
+#include "search/clip_index.h"
 #include "storage/motion_store.h"
 
-namespace motionq::server {
+namespace motionq::engine {
 
 struct EngineOptions {
   std::string db_path;
@@ -116,7 +116,7 @@ struct ClipLabels {
   std::string name;
   std::string label;
   std::string subject;
-  Tags tags;
+  storage::Tags tags;
 };
 
 // INVALID_ARGUMENT unless the name is non-empty and at most 256 bytes and the tag keys are
@@ -150,14 +150,14 @@ struct SearchParams {
   HistogramMetric metric = HistogramMetric::kChiSquare;
   Rerank rerank = Rerank::kDtwFeatures;
   int rerank_candidates = 0;  // at least k; 0 = the evaluated default, 16
-  IndexFilter filter;
+  search::IndexFilter filter;
   bool include_self = false;  // SearchById only
 };
 
 struct SearchHitResult {
-  std::shared_ptr<const IndexedClipInfo> clip;  // never null
-  double distance = 0;                          // histogram distance, or DTW cost when re-ranked
-  double histogram_distance = 0;                // always the histogram distance
+  std::shared_ptr<const search::IndexedClipInfo> clip;  // never null
+  double distance = 0;            // histogram distance, or DTW cost when re-ranked
+  double histogram_distance = 0;  // always the histogram distance
 };
 
 struct SearchResult {
@@ -219,7 +219,7 @@ class MotionEngine {
   absl::StatusOr<EngineStats> GetStats();
 
   std::shared_ptr<const ActiveCodebook> codebook() const;
-  const SharedHistogramIndex& index() const { return index_; }
+  const search::ClipIndex& index() const { return index_; }
   std::size_t max_upload_bytes() const { return options_.max_upload_bytes; }
   // The storage layer, for tools and benchmarks that bulk-load the database directly; the
   // index does not see such writes until ReloadIndex.
@@ -246,7 +246,7 @@ class MotionEngine {
 
   const EngineOptions options_;
   std::unique_ptr<storage::MotionStore> store_;
-  SharedHistogramIndex index_;
+  search::ClipIndex index_;
 
   mutable std::mutex codebook_mutex_;  // guards codebook_ (the pointer, not the object)
   std::shared_ptr<const ActiveCodebook> codebook_;
@@ -260,6 +260,6 @@ class MotionEngine {
 // "root:tx,ty,tz,rx,ry,rz;lowerback:rx,ry,rz;..." as storage records it.
 std::string ChannelLayoutOf(const Skeleton& skeleton);
 
-}  // namespace motionq::server
+}  // namespace motionq::engine
 
-#endif  // MOTIONQ_SERVER_MOTION_ENGINE_H_
+#endif  // MOTIONQ_ENGINE_MOTION_ENGINE_H_

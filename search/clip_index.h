@@ -12,8 +12,8 @@
 // index does not talk to storage: the caller updates it after its database write commits, and
 // serialises those updates with the writes themselves, so the index order of changes matches the
 // database's.
-#ifndef MOTIONQ_SERVER_HISTOGRAM_INDEX_H_
-#define MOTIONQ_SERVER_HISTOGRAM_INDEX_H_
+#ifndef MOTIONQ_SEARCH_CLIP_INDEX_H_
+#define MOTIONQ_SEARCH_CLIP_INDEX_H_
 
 #include <cstdint>
 #include <memory>
@@ -29,7 +29,7 @@
 #include "core/knn.h"
 #include "core/symbol.h"
 
-namespace motionq::server {
+namespace motionq::search {
 
 using Tags = std::vector<std::pair<std::string, std::string>>;
 
@@ -69,7 +69,7 @@ struct IndexSearch {
   std::optional<std::int64_t> exclude;  // e.g. the query clip itself
 };
 
-class SharedHistogramIndex {
+class ClipIndex {
  public:
   // Replaces the whole content (start-up, codebook switch).
   void Reset(std::int64_t codebook_version, std::vector<IndexedClipInfo> clips);
@@ -99,6 +99,6 @@ class SharedHistogramIndex {
   std::unordered_map<std::int64_t, std::shared_ptr<const IndexedClipInfo>> clips_;
 };
 
-}  // namespace motionq::server
+}  // namespace motionq::search
 
-#endif  // MOTIONQ_SERVER_HISTOGRAM_INDEX_H_
+#endif  // MOTIONQ_SEARCH_CLIP_INDEX_H_
