@@ -27,6 +27,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -38,6 +39,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
+#include "util/command_line.h"
 
 namespace {
 
@@ -62,84 +64,41 @@ struct Flags {
   std::size_t chunk_bytes = 64 * 1024;
 };
 
-constexpr char kUsage[] =
-    "usage: motionq-load [flags]\n"
-    "  --server HOST:PORT        (127.0.0.1:50051)\n"
-    "  --threads N               client threads (8)\n"
-    "  --requests N              total requests over all threads (1000)\n"
-    "  --upload-percent P        share of UploadClip calls (20)\n"
-    "  --example-percent P       share of SearchByExample calls (5); the rest is SearchById\n"
-    "  --asf PATH                skeleton for the clips (tests/data/07.asf)\n"
-    "  --amc PATH                clip to upload and search with (repeatable; default the\n"
-    "                            CMU clips in tests/data)\n"
-    "  --token TOKEN             sent as \"authorization: Bearer TOKEN\" (needs write)\n"
-    "  --ca-file PEM             use TLS, trusting this CA\n"
-    "  --cert PEM --key PEM      client certificate for mutual TLS\n"
-    "  --acked FILE              append \"id<TAB>name<TAB>frames\" per acknowledged upload\n"
-    "  --name-prefix TEXT        clip names are PREFIX-THREAD-N (load-PID)\n"
-    "  --deadline-ms N           deadline of every call (30000)\n"
-    "  --health-interval-ms N    pause between health checks (100)\n";
-
+// Fills `flags` from the command line; false (after saying why) on a bad combination. A bad
+// flag exits 2 after saying why, --help exits 0 after printing the flags.
 bool ParseFlags(int argc, char** argv, Flags* flags) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "motionq-load: %s needs a value\n%s", arg.c_str(), kUsage);
-      return false;
-    }
-    const std::string value = argv[++i];
-    const auto number = [&](int* out, int minimum) {
-      char* end = nullptr;
-      const long parsed = std::strtol(value.c_str(), &end, 10);
-      if (end == value.c_str() || *end != '\0' || parsed < minimum || parsed > 100000000) {
-        std::fprintf(stderr, "motionq-load: %s: expected an integer >= %d, got \"%s\"\n",
-                     arg.c_str(), minimum, value.c_str());
-        return false;
-      }
-      *out = static_cast<int>(parsed);
-      return true;
-    };
-    bool ok = true;
-    if (arg == "--server") {
-      flags->server = value;
-    } else if (arg == "--threads") {
-      ok = number(&flags->threads, 1);
-    } else if (arg == "--requests") {
-      ok = number(&flags->requests, 1);
-    } else if (arg == "--upload-percent") {
-      ok = number(&flags->upload_percent, 0);
-    } else if (arg == "--example-percent") {
-      ok = number(&flags->example_percent, 0);
-    } else if (arg == "--asf") {
-      flags->asf = value;
-    } else if (arg == "--amc") {
-      flags->amc.push_back(value);
-    } else if (arg == "--token") {
-      flags->token = value;
-    } else if (arg == "--ca-file") {
-      flags->ca_file = value;
-    } else if (arg == "--cert") {
-      flags->cert_file = value;
-    } else if (arg == "--key") {
-      flags->key_file = value;
-    } else if (arg == "--acked") {
-      flags->acked = value;
-    } else if (arg == "--name-prefix") {
-      flags->name_prefix = value;
-    } else if (arg == "--deadline-ms") {
-      ok = number(&flags->deadline_ms, 1);
-    } else if (arg == "--health-interval-ms") {
-      ok = number(&flags->health_interval_ms, 1);
-    } else {
-      std::fprintf(stderr, "motionq-load: unknown flag %s\n%s", arg.c_str(), kUsage);
-      return false;
-    }
-    if (!ok) return false;
-  }
+  motionq::CommandLine line(
+      "motionq-load [options]",
+      "A bounded load generator for a running motionq-server: N client threads share a fixed "
+      "count of requests (UploadClip, SearchById, SearchByExample) while a separate thread asks "
+      "the health service; prints throughput, latency per call kind, errors by status code and "
+      "the health checks' figures.");
+  CLI::App& app = line.app();
+  motionq::AddText(app, "--server", &flags->server, "HOST:PORT", "server address");
+  motionq::AddInteger(app, "--threads", &flags->threads, 1, 1000, "N", "client threads");
+  motionq::AddInteger(app, "--requests", &flags->requests, 1, 100000000, "N",
+                      "total requests over all threads");
+  motionq::AddInteger(app, "--upload-percent", &flags->upload_percent, 0, 100, "P",
+                      "share of UploadClip calls");
+  motionq::AddInteger(app, "--example-percent", &flags->example_percent, 0, 100, "P",
+                      "share of SearchByExample calls; the rest is SearchById");
+  motionq::AddText(app, "--asf", &flags->asf, "PATH", "skeleton for the clips");
+  motionq::AddTexts(app, "--amc", &flags->amc, "PATH",
+                    "clip to upload and search with (default: the CMU clips in tests/data)");
+  motionq::AddText(app, "--token", &flags->token, "TOKEN",
+                   "sent as \"authorization: Bearer TOKEN\" (needs write)");
+  motionq::AddText(app, "--ca-file", &flags->ca_file, "PEM", "use TLS, trusting this CA");
+  motionq::AddText(app, "--cert", &flags->cert_file, "PEM", "client certificate for mutual TLS");
+  motionq::AddText(app, "--key", &flags->key_file, "PEM", "its private key");
+  motionq::AddText(app, "--acked", &flags->acked, "FILE",
+                   "append \"id<TAB>name<TAB>frames\" per acknowledged upload");
+  motionq::AddText(app, "--name-prefix", &flags->name_prefix, "TEXT",
+                   "clip names are PREFIX-THREAD-N (default: load-PID)");
+  motionq::AddInteger(app, "--deadline-ms", &flags->deadline_ms, 1, 86400000, "N",
+                      "deadline of every call");
+  motionq::AddInteger(app, "--health-interval-ms", &flags->health_interval_ms, 1, 3600000, "N",
+                      "pause between health checks");
+  if (std::optional<int> exit_status = line.ParseMain(argc, argv)) std::exit(*exit_status);
   if (flags->upload_percent + flags->example_percent > 100) {
     std::fprintf(stderr, "motionq-load: --upload-percent + --example-percent exceeds 100\n");
     return false;

@@ -41,6 +41,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -56,6 +57,7 @@
 #include "server/process_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
+#include "util/command_line.h"
 
 namespace motionq::server {
 namespace {
@@ -70,26 +72,22 @@ struct Flags {
   bool retain_raw = true;
 };
 
+// The benchmark's flags; exits 2 on a bad one (after saying why) and 0 after --help.
 Flags ParseFlags(int argc, char** argv) {
   Flags flags;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string name = argv[i];
-    const std::string value = argv[i + 1];
-    if (name == "--clips")
-      flags.clips = std::stoi(value);
-    else if (name == "--seconds")
-      flags.seconds = std::stod(value);
-    else if (name == "--latency-calls")
-      flags.latency_calls = std::stoi(value);
-    else if (name == "--db-dir")
-      flags.db_dir = value;
-    else if (name == "--retain-raw")
-      flags.retain_raw = value != "off";
-    else {
-      std::fprintf(stderr, "unknown flag %s\n", name.c_str());
-      std::exit(2);
-    }
-  }
+  CommandLine line(
+      "server_benchmark [--clips N] [--seconds S] [--latency-calls N] [--db-dir DIR] "
+      "[--retain-raw on|off]",
+      "motionq-server over loopback with N stored clips, every figure beside a trivial echo "
+      "RPC measured in the same run.");
+  AddInteger(line.app(), "--clips", &flags.clips, 100, 10000000, "N", "stored clips");
+  AddNumber(line.app(), "--seconds", &flags.seconds, 0.1, 3600, "S",
+            "throughput rounds per kind (about a second each)");
+  AddInteger(line.app(), "--latency-calls", &flags.latency_calls, 10, 10000000, "N",
+             "sequential calls per kind for the latency figures");
+  AddText(line.app(), "--db-dir", &flags.db_dir, "DIR", "where the database is made");
+  AddOnOff(line.app(), "--retain-raw", &flags.retain_raw, "keep uploaded AMC bytes");
+  if (std::optional<int> exit_status = line.ParseMain(argc, argv)) std::exit(*exit_status);
   return flags;
 }
 

@@ -4,7 +4,6 @@
 #include <grpcpp/security/credentials.h>
 #include <grpcpp/support/channel_arguments.h>
 
-#include <cstdlib>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -30,13 +29,6 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> CreateChannel(const ChannelOption
   if (!security.ok()) return security.status();
   return grpc::experimental::CreateCustomChannelWithInterceptors(
       options.target, security->credentials, args, std::move(security->interceptors));
-}
-
-std::string ResolveServerAddress(absl::string_view flag_value) {
-  if (!flag_value.empty()) return std::string(flag_value);
-  const char* env = std::getenv("MOTIONQ_SERVER");
-  if (env != nullptr && *env != '\0') return env;
-  return std::string(kDefaultServerAddress);
 }
 
 }  // namespace motionq::client

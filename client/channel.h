@@ -1,5 +1,5 @@
-// The one place where the client turns a server address (and, later, credentials) into a
-// gRPC channel, so that TLS or token options are added here and nowhere else.
+// The one place where the client turns a server address and its credentials into a gRPC
+// channel, so that TLS or token options are added here and nowhere else.
 //
 // Thread-safe: the returned channel may be shared by any number of threads and stubs.
 #ifndef MOTIONQ_CLIENT_CHANNEL_H_
@@ -16,7 +16,7 @@
 
 namespace motionq::client {
 
-// Address used when neither a --server flag nor MOTIONQ_SERVER is given.
+// Address used when none is given (the CLI's --server, MOTIONQ_SERVER).
 inline constexpr absl::string_view kDefaultServerAddress = "127.0.0.1:50051";
 
 struct ChannelOptions {
@@ -30,10 +30,6 @@ struct ChannelOptions {
 // INVALID_ARGUMENT for an empty target or an inconsistent security set; NOT_FOUND or
 // PERMISSION_DENIED for a TLS file that cannot be read.
 absl::StatusOr<std::shared_ptr<grpc::Channel>> CreateChannel(const ChannelOptions& options);
-
-// The server address to use: `flag_value` if non-empty, else $MOTIONQ_SERVER if set and
-// non-empty, else kDefaultServerAddress.
-std::string ResolveServerAddress(absl::string_view flag_value);
 
 }  // namespace motionq::client
 

@@ -4,31 +4,26 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "util/option_names.h"
 
 namespace motionq {
 
+static_assert(kMetricNames[static_cast<int>(HistogramMetric::kL1)].name == "l1" &&
+              kMetricNames[static_cast<int>(HistogramMetric::kL2)].name == "l2" &&
+              kMetricNames[static_cast<int>(HistogramMetric::kChiSquare)].name == "chi-square" &&
+              kMetricNames[static_cast<int>(HistogramMetric::kIntersection)].name ==
+                  "intersection");
+
 std::string_view HistogramMetricName(HistogramMetric metric) {
-  switch (metric) {
-    case HistogramMetric::kL1:
-      return "l1";
-    case HistogramMetric::kL2:
-      return "l2";
-    case HistogramMetric::kChiSquare:
-      return "chi-square";
-    case HistogramMetric::kIntersection:
-      return "intersection";
-  }
-  return "unknown";
+  const auto index = static_cast<std::size_t>(metric);
+  return index < kMetricNames.size() ? kMetricNames[index].name : "unknown";
 }
 
 absl::StatusOr<HistogramMetric> ParseHistogramMetric(std::string_view name) {
-  for (HistogramMetric metric : {HistogramMetric::kL1, HistogramMetric::kL2,
-                                 HistogramMetric::kChiSquare, HistogramMetric::kIntersection}) {
-    if (name == HistogramMetricName(metric)) return metric;
-  }
-  return absl::InvalidArgumentError(
-      absl::StrCat("unknown histogram metric '", std::string(name),
-                   "' (expected l1, l2, chi-square or intersection)"));
+  if (auto metric = FindOption<HistogramMetric>(kMetricNames, name)) return *metric;
+  return absl::InvalidArgumentError(absl::StrCat("unknown histogram metric '", std::string(name),
+                                                 "' (expected ", OptionNameList(kMetricNames),
+                                                 ")"));
 }
 
 double HistogramDistance(const Histogram& a, const Histogram& b, HistogramMetric metric) {

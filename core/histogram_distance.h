@@ -19,7 +19,7 @@ namespace motionq {
 
 enum class HistogramMetric : std::uint8_t { kL1, kL2, kChiSquare, kIntersection };
 
-// "l1", "l2", "chi-square", "intersection".
+// The names of util/option_names.h: "l1", "l2", "chi-square" (old name "chi2"), "intersection".
 std::string_view HistogramMetricName(HistogramMetric metric);
 absl::StatusOr<HistogramMetric> ParseHistogramMetric(std::string_view name);
 

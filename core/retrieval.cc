@@ -4,27 +4,27 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "util/option_names.h"
 
 namespace motionq {
 
+static_assert(kRerankNames[static_cast<int>(Rerank::kNone)].name == "none" &&
+              kRerankNames[static_cast<int>(Rerank::kDtwFeatures)].name == "dtw-features" &&
+              kRerankNames[static_cast<int>(Rerank::kDtwSymbols)].name == "dtw-symbols");
+
 std::string_view RerankName(Rerank rerank) {
-  switch (rerank) {
-    case Rerank::kNone:
-      return "none";
-    case Rerank::kDtwFeatures:
-      return "dtw-features";
-    case Rerank::kDtwSymbols:
-      return "dtw-symbols";
-  }
-  return "unknown";
+  const auto index = static_cast<std::size_t>(rerank);
+  return index < kRerankNames.size() ? kRerankNames[index].name : "unknown";
 }
 
 absl::StatusOr<Rerank> ParseRerank(std::string_view name) {
-  for (Rerank rerank : {Rerank::kNone, Rerank::kDtwFeatures, Rerank::kDtwSymbols}) {
-    if (name == RerankName(rerank)) return rerank;
+  const int index = FindOptionName(kRerankNames, name);
+  if (index < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("unknown re-ranking '", std::string(name),
+                                                   "' (expected ", OptionNameList(kRerankNames),
+                                                   ")"));
   }
-  return absl::InvalidArgumentError(absl::StrCat("unknown re-ranking '", std::string(name),
-                                                 "' (expected none, dtw-features or dtw-symbols)"));
+  return static_cast<Rerank>(index);
 }
 
 std::vector<RescoredCandidate> RerankByDtw(std::span<const Neighbor> candidates,

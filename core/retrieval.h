@@ -29,7 +29,7 @@ namespace motionq {
 
 enum class Rerank : std::uint8_t { kNone, kDtwFeatures, kDtwSymbols };
 
-// "none", "dtw-features", "dtw-symbols".
+// The names of util/option_names.h: "none", "dtw-features", "dtw-symbols".
 std::string_view RerankName(Rerank rerank);
 absl::StatusOr<Rerank> ParseRerank(std::string_view name);
 

@@ -7,7 +7,7 @@ packages=(
   cmake g++ ninja-build pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libspdlog-dev libsqlite3-dev zlib1g-dev libzstd-dev libssl-dev
-  libgtest-dev libbenchmark-dev libtinyxml2-dev
+  libgtest-dev libbenchmark-dev libtinyxml2-dev libcli11-dev
   python3-grpcio python3-grpc-tools
   openssl sqlite3
 )

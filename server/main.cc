@@ -9,8 +9,6 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
-#include <cstdlib>
-#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,19 +30,13 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   const std::vector<std::string> args(argv + 1, argv + argc);
-  auto config = motionq::server::ParseServerConfig(
-      args, [](const std::string& name) -> std::optional<std::string> {
-        const char* value = std::getenv(name.c_str());
-        if (value == nullptr) return std::nullopt;
-        return std::string(value);
-      });
+  auto config = motionq::server::ParseServerConfig(args, motionq::ProcessEnvironment);
   if (!config.ok()) {
-    std::fprintf(stderr, "motionq-server: %s\n%s", std::string(config.status().message()).c_str(),
-                 motionq::server::ServerUsage().c_str());
+    std::fputs(motionq::server::ServerUsageError(config.status().message()).c_str(), stderr);
     return 2;
   }
   if (config->show_help) {
-    std::fputs(motionq::server::ServerUsage().c_str(), stdout);
+    std::fputs(motionq::server::ServerHelp().c_str(), stdout);
     return 0;
   }
 

@@ -1,34 +1,34 @@
-// motionq-server's configuration from command-line flags and environment variables.
+// motionq-server's configuration from command-line flags and environment variables: one table
+// (server_config.cc), from which both the parse and the --help text come. Every flag --NAME has
+// the environment variable MOTIONQ_NAME (upper case, '-' as '_') as its fallback; a flag
+// overrides its variable. Flags take "--flag value" or "--flag=value"; --insecure stands alone.
 //
-//   flag                      environment variable         default
-//   --listen HOST:PORT        MOTIONQ_LISTEN               127.0.0.1:50051
-//   --db PATH                 MOTIONQ_DB                   ./motionq.db
-//   --log-level LEVEL         MOTIONQ_LOG_LEVEL            info (trace debug info warn error off)
-//   --max-upload-bytes N      MOTIONQ_MAX_UPLOAD_BYTES     67108864 (64 MiB)
-//   --codebook PATH           MOTIONQ_CODEBOOK             the shipped data/default_codebook.pb
-//   --retain-raw on|off       MOTIONQ_RETAIN_RAW           on
-//   --shutdown-grace-seconds  MOTIONQ_SHUTDOWN_GRACE_SECONDS  10
-//   --max-concurrent-uploads  MOTIONQ_MAX_CONCURRENT_UPLOADS  4
-//   --tls-cert PEM            MOTIONQ_TLS_CERT             none (plaintext)
-//   --tls-key PEM             MOTIONQ_TLS_KEY              none
-//   --tls-client-ca PEM       MOTIONQ_TLS_CLIENT_CA        none (no client certificates)
-//   --tokens-file PATH        MOTIONQ_TOKENS_FILE          none (no authentication)
-//   --insecure                MOTIONQ_INSECURE=on          off
+//   flag                      default
+//   --listen HOST:PORT        127.0.0.1:50051
+//   --db PATH                 ./motionq.db
+//   --log-level LEVEL         info (trace debug info warn error off)
+//   --max-upload-bytes N      67108864 (64 MiB)
+//   --codebook PATH           the shipped data/default_codebook.pb
+//   --retain-raw on|off       on
+//   --shutdown-grace-seconds  10
+//   --max-concurrent-uploads  4
+//   --tls-cert PEM            none (plaintext)
+//   --tls-key PEM             none
+//   --tls-client-ca PEM       none (no client certificates)
+//   --tokens-file PATH        none (no authentication)
+//   --insecure                off
 //
-// A flag overrides its environment variable. Flags take "--flag value" or "--flag=value";
-// --insecure also stands alone.
 // Errors are INVALID_ARGUMENT naming the flag or variable. Pure function of its inputs.
 #ifndef MOTIONQ_SERVER_SERVER_CONFIG_H_
 #define MOTIONQ_SERVER_SERVER_CONFIG_H_
 
 #include <chrono>
-#include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "server/server.h"
+#include "util/command_line.h"
 
 namespace motionq::server {
 
@@ -43,13 +43,15 @@ struct ServerConfig {
 // (MOTIONQ_DEFAULT_CODEBOOK).
 std::string DefaultCodebookPath();
 
-// `args` excludes the program name; `getenv` returns the variable's value if it is set.
-absl::StatusOr<ServerConfig> ParseServerConfig(
-    const std::vector<std::string>& args,
-    const std::function<std::optional<std::string>(const std::string&)>& getenv);
+// `args` excludes the program name; `getenv` returns a variable's value if it is set.
+absl::StatusOr<ServerConfig> ParseServerConfig(const std::vector<std::string>& args,
+                                               const Getenv& getenv);
 
 // The --help text.
-std::string ServerUsage();
+std::string ServerHelp();
+// What motionq-server prints for a configuration error: `message`, the usage line and where to
+// find more.
+std::string ServerUsageError(absl::string_view message);
 
 }  // namespace motionq::server
 

@@ -11,13 +11,11 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -27,64 +25,65 @@
 #include "tools/clip_list.h"
 #include "tools/clip_set.h"
 #include "tools/eval_methods.h"
-
-ABSL_FLAG(std::string, labels, "", "labels TSV: clip<TAB>category<TAB>skeleton");
-ABSL_FLAG(std::string, data, "", "folder holding the clips and skeletons");
-ABSL_FLAG(std::string, json, "", "write the figures as one JSON object to this file");
-ABSL_FLAG(std::string, train, "", "fit on this clip list instead of the labelled clips");
-ABSL_FLAG(std::string, method, "sgmmem", "sgmmem, kmeans62, kmeans3 or lvq");
-ABSL_FLAG(double, window, 0.5, "window length W in seconds");
-ABSL_FLAG(double, stride, 0.125, "window stride S in seconds");
-ABSL_FLAG(std::string, variant, "centered-velocity-unwrapped",
-          "raw (paper), centered, centered-velocity, centered-velocity-unwrapped");
-ABSL_FLAG(std::string, normalisation, "log-zscore", "zscore or log-zscore");
-ABSL_FLAG(std::string, covariance, "isotropic", "shared isotropic or diagonal variance");
-ABSL_FLAG(std::string, metric, "chi-square", "l1, l2, chi-square or intersection");
-ABSL_FLAG(std::string, rerank, "dtw-features", "none, dtw-features or dtw-symbols");
-ABSL_FLAG(int, rerank_candidates, 16, "histogram candidates re-ranked by DTW");
-ABSL_FLAG(double, band, 0.2, "DTW Sakoe-Chiba band as a fraction of the length (1 = none)");
-ABSL_FLAG(std::string, seeds, "1", "comma-separated seeds; several report mean and spread");
-ABSL_FLAG(int, restarts, 8, "k-means++ restarts of the codebook fit");
-ABSL_FLAG(bool, corner_start, true, "also start EM at the cube corners");
-ABSL_FLAG(double, fps, 120.0, "frame rate of the AMC clips");
-ABSL_FLAG(int, threads, 2, "worker threads");
-ABSL_FLAG(bool, show_errors, false, "list every misclassified clip (per seed)");
+#include "tools/training_flags.h"
+#include "util/command_line.h"
 
 namespace motionq::tools {
 namespace {
 
-absl::Status Run() {
-  const std::string labels_path = absl::GetFlag(FLAGS_labels);
-  const std::string data = absl::GetFlag(FLAGS_data);
-  if (labels_path.empty() || data.empty()) {
-    return absl::InvalidArgumentError("--labels and --data are required (see --help)");
-  }
+struct EvalFlags {
+  std::string labels;
+  std::string data;
+  std::string json;
+  std::string train;
+  std::string method = "sgmmem";
+  std::string metric{HistogramMetricName(RetrievalOptions().metric)};
+  std::string rerank{RerankName(RetrievalOptions().rerank)};
+  int rerank_candidates = RetrievalOptions().candidates;
+  double band = RetrievalOptions().dtw.band_fraction;
+  std::string seeds = "1";
+  bool show_errors = false;
+  TrainingFlags training;
+};
+
+void AddEvalFlags(CLI::App& app, EvalFlags* flags) {
+  AddText(app, "--labels", &flags->labels, "FILE.tsv",
+          "labelled clips: clip<TAB>category<TAB>skeleton")
+      ->required();
+  AddText(app, "--data", &flags->data, "DIR", "folder holding the clips and skeletons")->required();
+  AddText(app, "--json", &flags->json, "FILE", "write the figures as one JSON object to FILE");
+  AddText(app, "--train", &flags->train, "FILE.tsv",
+          "fit on this clip list instead of the labelled clips");
+  AddText(app, "--method", &flags->method, "NAME", "sgmmem, kmeans62, kmeans3 or lvq");
+  AddChoice(app, "--metric", &flags->metric, kMetricNames, "NAME", "histogram distance");
+  AddChoice(app, "--rerank", &flags->rerank, kRerankNames, "NAME",
+            "re-ranking of the histogram candidates");
+  AddInteger(app, "--rerank-candidates,--rerank_candidates", &flags->rerank_candidates, 0, 100000,
+             "N", "histogram candidates re-ranked by DTW");
+  AddNumber(app, "--band", &flags->band, 0, 1, "FRACTION",
+            "DTW Sakoe-Chiba band as a fraction of the length (1: none)");
+  AddText(app, "--seeds", &flags->seeds, "N,N,...",
+          "comma-separated seeds; several report their mean and spread");
+  AddSwitch(app, "--show-errors,--show_errors", &flags->show_errors,
+            "list every misclassified clip (per seed)");
+  AddTrainingFlags(app, &flags->training);
+}
+
+absl::Status Run(const EvalFlags& flags) {
+  const std::string& labels_path = flags.labels;
+  const std::string& data = flags.data;
   const auto start = std::chrono::steady_clock::now();
   EvalSettings settings;
-  MOTIONQ_ASSIGN_OR_RETURN(settings.method, ParseMethod(absl::GetFlag(FLAGS_method)));
-  FeatureConfig& features = settings.training.features;
-  features.window_seconds = absl::GetFlag(FLAGS_window);
-  features.stride_seconds = absl::GetFlag(FLAGS_stride);
-  MOTIONQ_ASSIGN_OR_RETURN(features.variant, ParseFeatureVariant(absl::GetFlag(FLAGS_variant)));
-  MOTIONQ_RETURN_IF_ERROR(ValidateFeatureConfig(features));
-  MOTIONQ_ASSIGN_OR_RETURN(settings.training.normalisation,
-                           ParseNormalisationKind(absl::GetFlag(FLAGS_normalisation)));
-  const std::string covariance = absl::GetFlag(FLAGS_covariance);
-  if (covariance != "isotropic" && covariance != "diagonal") {
-    return absl::InvalidArgumentError("--covariance must be isotropic or diagonal");
-  }
-  settings.training.covariance = covariance == "isotropic" ? CovarianceKind::kSharedIsotropic
-                                                           : CovarianceKind::kSharedDiagonal;
-  settings.training.restarts = absl::GetFlag(FLAGS_restarts);
-  settings.training.corner_start = absl::GetFlag(FLAGS_corner_start);
-  MOTIONQ_ASSIGN_OR_RETURN(settings.retrieval.metric,
-                           ParseHistogramMetric(absl::GetFlag(FLAGS_metric)));
-  MOTIONQ_ASSIGN_OR_RETURN(settings.retrieval.rerank, ParseRerank(absl::GetFlag(FLAGS_rerank)));
-  settings.retrieval.candidates = absl::GetFlag(FLAGS_rerank_candidates);
-  settings.retrieval.dtw.band_fraction = absl::GetFlag(FLAGS_band);
-  settings.threads = std::max(1, absl::GetFlag(FLAGS_threads));
+  MOTIONQ_ASSIGN_OR_RETURN(settings.method, ParseMethod(flags.method));
+  MOTIONQ_ASSIGN_OR_RETURN(settings.training, ToTrainingOptions(flags.training));
+  const FeatureConfig& features = settings.training.features;
+  MOTIONQ_ASSIGN_OR_RETURN(settings.retrieval.metric, ParseHistogramMetric(flags.metric));
+  MOTIONQ_ASSIGN_OR_RETURN(settings.retrieval.rerank, ParseRerank(flags.rerank));
+  settings.retrieval.candidates = flags.rerank_candidates;
+  settings.retrieval.dtw.band_fraction = flags.band;
+  settings.threads = flags.training.threads;
   std::vector<unsigned long long> seeds;
-  for (absl::string_view token : absl::StrSplit(absl::GetFlag(FLAGS_seeds), ',')) {
+  for (absl::string_view token : absl::StrSplit(flags.seeds, ',')) {
     unsigned long long seed;
     if (!absl::SimpleAtoi(token, &seed)) {
       return absl::InvalidArgumentError(absl::StrCat("--seeds: '", token, "' is not a number"));
@@ -103,15 +102,14 @@ absl::Status Run() {
   }
   LoadOptions load;
   load.features = features;
-  load.fps = absl::GetFlag(FLAGS_fps);
+  load.fps = flags.training.fps;
   load.keep_motion = settings.method == Method::kKMeans62;
   load.threads = settings.threads;
   MOTIONQ_ASSIGN_OR_RETURN(std::vector<LoadedClip> clips, LoadClips(data, listed, load));
   std::vector<LoadedClip> separate_train;
   std::vector<int> train_truth = truth;
-  if (!absl::GetFlag(FLAGS_train).empty()) {
-    MOTIONQ_ASSIGN_OR_RETURN(std::vector<ListedClip> train_list,
-                             ReadClipList(absl::GetFlag(FLAGS_train), false));
+  if (!flags.train.empty()) {
+    MOTIONQ_ASSIGN_OR_RETURN(std::vector<ListedClip> train_list, ReadClipList(flags.train, false));
     train_truth.clear();
     for (const ListedClip& clip : train_list) {
       auto it = category_index.find(clip.category);
@@ -145,7 +143,7 @@ absl::Status Run() {
   for (size_t s = 0; s < seeds.size(); ++s) {
     MOTIONQ_RETURN_IF_ERROR(predictions[s].status());
     const std::vector<int>& predicted = *predictions[s];
-    if (absl::GetFlag(FLAGS_show_errors)) {
+    if (flags.show_errors) {
       for (size_t i = 0; i < clips.size(); ++i) {
         if (predicted[i] == truth[i]) continue;
         std::cout << absl::StrFormat("seed %llu: %s (%s) classified as %s\n", seeds[s],
@@ -171,7 +169,7 @@ absl::Status Run() {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << absl::StrFormat("time: %.2f s (reading and features %.2f s)\n", total_seconds,
                                load_seconds);
-  if (!absl::GetFlag(FLAGS_json).empty()) {
+  if (!flags.json.empty()) {
     const std::string configuration = absl::StrFormat(
         "{\"method\": \"%s\", \"window_seconds\": %g, \"stride_seconds\": %g, \"variant\": "
         "\"%s\", \"normalisation\": \"%s\", \"metric\": \"%s\", \"rerank\": \"%s\", "
@@ -181,12 +179,11 @@ absl::Status Run() {
         std::string(NormalisationKindName(settings.training.normalisation)),
         std::string(HistogramMetricName(settings.retrieval.metric)),
         std::string(RerankName(settings.retrieval.rerank)), settings.retrieval.candidates,
-        settings.retrieval.dtw.band_fraction, settings.training.restarts,
-        absl::GetFlag(FLAGS_seeds));
-    std::ofstream out(absl::GetFlag(FLAGS_json));
+        settings.retrieval.dtw.band_fraction, settings.training.restarts, flags.seeds);
+    std::ofstream out(flags.json);
     out << FormatJson(report, configuration);
     if (!out) {
-      return absl::PermissionDeniedError(absl::StrCat(absl::GetFlag(FLAGS_json), ": cannot write"));
+      return absl::PermissionDeniedError(absl::StrCat(flags.json, ": cannot write"));
     }
   }
   return absl::OkStatus();
@@ -196,11 +193,15 @@ absl::Status Run() {
 }  // namespace motionq::tools
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
-      "motionq-eval --labels FILE.tsv --data DIR [--json OUT.json] [options]\n"
-      "Leave-one-out 1-NN classification of labelled motion clips.");
-  absl::ParseCommandLine(argc, argv);
-  if (absl::Status status = motionq::tools::Run(); !status.ok()) {
+  motionq::tools::EvalFlags flags;
+  motionq::CommandLine line(
+      "motionq-eval --labels FILE.tsv --data DIR [--json OUT.json] [options]",
+      "Leave-one-out 1-NN classification of labelled motion clips: fits a codebook (or a "
+      "baseline quantizer), classifies each clip by its nearest other clip and prints "
+      "per-category precision and recall, their averages and the overall accuracy.");
+  motionq::tools::AddEvalFlags(line.app(), &flags);
+  if (std::optional<int> exit_status = line.ParseMain(argc, argv)) return *exit_status;
+  if (absl::Status status = motionq::tools::Run(flags); !status.ok()) {
     std::fprintf(stderr, "motionq-eval: %s\n", std::string(status.message()).c_str());
     return status.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }

@@ -1,19 +1,17 @@
 // motionq-train: fits a semantic codebook on motion clips and writes it as a codebook file
 // (serialized motionq.v1.Codebook).
 //
-//   motionq-train --data DIR [--list LIST.tsv] --out codebook.pb [--fallback_skeleton 01.asf]
+//   motionq-train --data DIR [--list LIST.tsv] --out codebook.pb [--fallback-skeleton 01.asf]
 //
 // Without --list every *.amc in DIR is used, each with the ASF named by its prefix
-// ("07_03.amc" -> "07.asf"), or --fallback_skeleton when that ASF is missing.
+// ("07_03.amc" -> "07.asf"), or --fallback-skeleton when that ASF is missing.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/codebook.h"
@@ -21,62 +19,50 @@
 #include "core/status.h"
 #include "tools/clip_list.h"
 #include "tools/clip_set.h"
-
-ABSL_FLAG(std::string, data, "", "folder holding the clips and skeletons");
-ABSL_FLAG(std::string, list, "",
-          "clip list (clip[<TAB>category]<TAB>skeleton); default: all *.amc");
-ABSL_FLAG(std::string, fallback_skeleton, "", "ASF for clips whose subject has none");
-ABSL_FLAG(std::string, out, "", "codebook file to write");
-ABSL_FLAG(double, window, 0.5, "window length W in seconds");
-ABSL_FLAG(double, stride, 0.125, "window stride S in seconds");
-ABSL_FLAG(std::string, variant, "centered-velocity-unwrapped",
-          "raw (paper), centered, centered-velocity, centered-velocity-unwrapped");
-ABSL_FLAG(std::string, normalisation, "log-zscore", "zscore or log-zscore");
-ABSL_FLAG(std::string, covariance, "isotropic", "shared isotropic or diagonal variance");
-ABSL_FLAG(unsigned long long, seed, 1, "random seed of the k-means++ starts");
-ABSL_FLAG(int, restarts, 8, "k-means++ restarts");
-ABSL_FLAG(bool, corner_start, true, "also start EM at the cube corners");
-ABSL_FLAG(double, fps, 120.0, "frame rate of the AMC clips");
-ABSL_FLAG(int, threads, 2, "worker threads for reading");
+#include "tools/training_flags.h"
+#include "util/command_line.h"
 
 namespace motionq::tools {
 namespace {
 
-absl::Status Run() {
-  const std::string data = absl::GetFlag(FLAGS_data);
-  const std::string out = absl::GetFlag(FLAGS_out);
-  if (data.empty() || out.empty()) {
-    return absl::InvalidArgumentError("--data and --out are required (see --help)");
-  }
+struct TrainFlags {
+  std::string data;
+  std::string list;
+  std::string fallback_skeleton;
+  std::string out;
+  std::uint64_t seed = 1;
+  TrainingFlags training;
+};
+
+void AddTrainFlags(CLI::App& app, TrainFlags* flags) {
+  AddText(app, "--data", &flags->data, "DIR", "folder holding the clips and skeletons")->required();
+  AddText(app, "--list", &flags->list, "FILE.tsv",
+          "clip list (clip[<TAB>category]<TAB>skeleton); default: every *.amc in --data");
+  AddText(app, "--fallback-skeleton,--fallback_skeleton", &flags->fallback_skeleton, "FILE.asf",
+          "ASF for clips whose subject has none");
+  AddText(app, "--out", &flags->out, "FILE.pb", "codebook file to write")->required();
+  AddInteger(app, "--seed", &flags->seed, std::uint64_t{0}, UINT64_MAX, "N",
+             "random seed of the k-means++ starts");
+  AddTrainingFlags(app, &flags->training);
+}
+
+absl::Status Run(const TrainFlags& flags) {
+  const std::string& data = flags.data;
+  const std::string& out = flags.out;
   const auto start = std::chrono::steady_clock::now();
-  TrainingOptions options;
-  options.features.window_seconds = absl::GetFlag(FLAGS_window);
-  options.features.stride_seconds = absl::GetFlag(FLAGS_stride);
-  MOTIONQ_ASSIGN_OR_RETURN(options.features.variant,
-                           ParseFeatureVariant(absl::GetFlag(FLAGS_variant)));
-  MOTIONQ_RETURN_IF_ERROR(ValidateFeatureConfig(options.features));
-  MOTIONQ_ASSIGN_OR_RETURN(options.normalisation,
-                           ParseNormalisationKind(absl::GetFlag(FLAGS_normalisation)));
-  const std::string covariance = absl::GetFlag(FLAGS_covariance);
-  if (covariance != "isotropic" && covariance != "diagonal") {
-    return absl::InvalidArgumentError("--covariance must be isotropic or diagonal");
-  }
-  options.covariance = covariance == "isotropic" ? CovarianceKind::kSharedIsotropic
-                                                 : CovarianceKind::kSharedDiagonal;
-  options.seed = absl::GetFlag(FLAGS_seed);
-  options.restarts = absl::GetFlag(FLAGS_restarts);
-  options.corner_start = absl::GetFlag(FLAGS_corner_start);
+  MOTIONQ_ASSIGN_OR_RETURN(TrainingOptions options, ToTrainingOptions(flags.training));
+  options.seed = flags.seed;
 
   std::vector<ListedClip> listed;
-  if (absl::GetFlag(FLAGS_list).empty()) {
-    MOTIONQ_ASSIGN_OR_RETURN(listed, ListAmcFolder(data, absl::GetFlag(FLAGS_fallback_skeleton)));
+  if (flags.list.empty()) {
+    MOTIONQ_ASSIGN_OR_RETURN(listed, ListAmcFolder(data, flags.fallback_skeleton));
   } else {
-    MOTIONQ_ASSIGN_OR_RETURN(listed, ReadClipList(absl::GetFlag(FLAGS_list), false));
+    MOTIONQ_ASSIGN_OR_RETURN(listed, ReadClipList(flags.list, false));
   }
   LoadOptions load;
   load.features = options.features;
-  load.fps = absl::GetFlag(FLAGS_fps);
-  load.threads = std::max(1, absl::GetFlag(FLAGS_threads));
+  load.fps = flags.training.fps;
+  load.threads = flags.training.threads;
   MOTIONQ_ASSIGN_OR_RETURN(std::vector<LoadedClip> clips, LoadClips(data, listed, load));
   std::vector<FeatureMatrix> features;
   long long frames = 0;
@@ -108,11 +94,14 @@ absl::Status Run() {
 }  // namespace motionq::tools
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
-      "motionq-train --data DIR [--list LIST.tsv] --out codebook.pb [options]\n"
-      "Fits a semantic codebook on motion clips and writes the codebook file.");
-  absl::ParseCommandLine(argc, argv);
-  if (absl::Status status = motionq::tools::Run(); !status.ok()) {
+  motionq::tools::TrainFlags flags;
+  motionq::CommandLine line(
+      "motionq-train --data DIR [--list LIST.tsv] --out codebook.pb [options]",
+      "Fits a semantic codebook on motion clips and writes the codebook "
+      "file (a serialized motionq.v1.Codebook).");
+  motionq::tools::AddTrainFlags(line.app(), &flags);
+  if (std::optional<int> exit_status = line.ParseMain(argc, argv)) return *exit_status;
+  if (absl::Status status = motionq::tools::Run(flags); !status.ok()) {
     std::fprintf(stderr, "motionq-train: %s\n", std::string(status.message()).c_str());
     return status.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }

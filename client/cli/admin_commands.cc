@@ -14,25 +14,21 @@ namespace {
 
 using HealthStatus = grpc::health::v1::HealthCheckResponse;
 
-int RejectPositionals(CommandContext& context, const ParsedArgs& args) {
-  return UsageError(context, absl::StrCat("unexpected argument \"", args.positionals()[0], "\""));
-}
+struct TrainFlags {
+  FilterFlags filter;
+  int64_t seed = 0;
+  int restarts = 0;
+  int max_iterations = 0;
+};
 
-int RunTrain(CommandContext& context, const ParsedArgs& args) {
-  if (!args.positionals().empty()) return RejectPositionals(context, args);
-  const absl::StatusOr<int64_t> seed = args.GetInt("seed", 0, 0, INT64_MAX);
-  const absl::StatusOr<int64_t> restarts = args.GetInt("restarts", 0, 0, 1000);
-  const absl::StatusOr<int64_t> iterations = args.GetInt("max-iterations", 0, 0, 1000000);
-  absl::StatusOr<v1::ClipFilter> filter = ParseFilter(args);
-  for (const absl::Status& status :
-       {seed.status(), restarts.status(), iterations.status(), filter.status()}) {
-    if (!status.ok()) return UsageError(context, status.message());
-  }
+int RunTrain(CommandContext& context, const TrainFlags& flags) {
+  absl::StatusOr<v1::ClipFilter> filter = ParseFilter(flags.filter);
+  if (!filter.ok()) return UsageError(context, filter.status().message());
   v1::TrainCodebookRequest request;
   *request.mutable_filter() = *filter;
-  request.set_seed(static_cast<uint64_t>(*seed));
-  request.set_restarts(static_cast<uint32_t>(*restarts));
-  request.set_max_iterations(static_cast<uint32_t>(*iterations));
+  request.set_seed(static_cast<uint64_t>(flags.seed));
+  request.set_restarts(static_cast<uint32_t>(flags.restarts));
+  request.set_max_iterations(static_cast<uint32_t>(flags.max_iterations));
   absl::StatusOr<v1::TrainCodebookResponse> response = context.client.TrainCodebook(request);
   if (!response.ok()) return ReportError(context, "train", response.status());
   if (context.json) {
@@ -76,8 +72,7 @@ absl::string_view VariantName(v1::FeatureVariant variant) {
   }
 }
 
-int RunStats(CommandContext& context, const ParsedArgs& args) {
-  if (!args.positionals().empty()) return RejectPositionals(context, args);
+int RunStats(CommandContext& context) {
   absl::StatusOr<v1::GetStatsResponse> stats = context.client.GetStats();
   if (!stats.ok()) return ReportError(context, "stats", stats.status());
   const v1::FeatureConfig& features = stats->active_codebook().features();
@@ -127,10 +122,8 @@ int RunStats(CommandContext& context, const ParsedArgs& args) {
   return kExitOk;
 }
 
-int RunHealth(CommandContext& context, const ParsedArgs& args) {
-  if (!args.positionals().empty()) return RejectPositionals(context, args);
-  absl::StatusOr<HealthStatus::ServingStatus> status =
-      context.client.CheckHealth(args.Get("service"));
+int RunHealth(CommandContext& context, const std::string& service) {
+  absl::StatusOr<HealthStatus::ServingStatus> status = context.client.CheckHealth(service);
   if (!status.ok()) return ReportError(context, "health", status.status());
   const std::string& name = HealthStatus::ServingStatus_Name(*status);
   if (context.json) {
@@ -152,15 +145,20 @@ Command TrainCommand() {
           .summary =
               "Fits a new codebook on the stored clips' features (all clips, or those "
               "matching the filter), re-quantizes every clip and makes it active.",
-          .flags = {{"label", '\0', "LABEL", "train only on clips with this label"},
-                    {"subject", '\0', "SUBJECT", "train only on clips of this subject"},
-                    {"tag", '\0', "KEY=VALUE", "train only on clips with this tag",
-                     /*repeated=*/true},
-                    {"seed", '\0', "N", "random seed of the k-means start (default: server's)"},
-                    {"restarts", '\0', "N", "EM restarts (default: server's)"},
-                    {"max-iterations", '\0', "N", "EM iteration cap (default: server's)"}},
           .default_deadline = absl::Minutes(10),
-          .run = RunTrain};
+          .declare = [](CLI::App& app) -> CommandRunner {
+            auto flags = std::make_shared<TrainFlags>();
+            AddFilterFlags(app, &flags->filter, "train only on clips");
+            AddInteger(app, "--seed", &flags->seed, 0, INT64_MAX, "N",
+                       "random seed of the k-means start")
+                ->default_str("the server's");
+            AddInteger(app, "--restarts", &flags->restarts, 0, 1000, "N", "EM restarts")
+                ->default_str("the server's");
+            AddInteger(app, "--max-iterations", &flags->max_iterations, 0, 1000000, "N",
+                       "EM iteration cap")
+                ->default_str("the server's");
+            return [flags](CommandContext& context) { return RunTrain(context, *flags); };
+          }};
 }
 
 Command StatsCommand() {
@@ -168,8 +166,7 @@ Command StatsCommand() {
           .brief = "show database size and the active codebook",
           .usage = "stats",
           .summary = "Shows the database's size and its active codebook.",
-          .flags = {},
-          .run = RunStats};
+          .declare = [](CLI::App&) -> CommandRunner { return RunStats; }};
 }
 
 Command HealthCommand() {
@@ -179,9 +176,13 @@ Command HealthCommand() {
           .summary =
               "Asks the server's standard gRPC health service. Prints SERVING and exits "
               "0 when it is serving, exits 1 when it answers otherwise.",
-          .flags = {{"service", '\0', "NAME", "ask about one service (default: the server)"}},
           .default_deadline = absl::Seconds(5),
-          .run = RunHealth};
+          .declare = [](CLI::App& app) -> CommandRunner {
+            auto service = std::make_shared<std::string>();
+            AddText(app, "--service", service.get(), "NAME",
+                    "ask about one service (default: the server)");
+            return [service](CommandContext& context) { return RunHealth(context, *service); };
+          }};
 }
 
 }  // namespace motionq::cli

@@ -20,14 +20,6 @@ namespace {
 using client::JsonWriter;
 using client::TablePrinter;
 
-absl::StatusOr<int64_t> ClipIdArgument(const ParsedArgs& args) {
-  if (args.positionals().size() != 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("expected one clip ID, got ", args.positionals().size(), " arguments"));
-  }
-  return ParseInt(args.positionals()[0], "clip ID", 1, INT64_MAX);
-}
-
 std::string TagsText(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
   if (tags.empty()) return "(none)";
   return absl::StrJoin(tags, " ", [](std::string* out, const v1::Tag& tag) {
@@ -35,26 +27,30 @@ std::string TagsText(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
   });
 }
 
-int RunUpload(CommandContext& context, const ParsedArgs& args) {
-  if (!args.positionals().empty()) {
-    return UsageError(context, absl::StrCat("unexpected argument \"", args.positionals()[0], "\""));
-  }
-  if (!args.Has("asf") || !args.Has("amc"))
-    return UsageError(context, "--asf and --amc are required");
-  const absl::StatusOr<double> fps = args.GetDouble("fps", 120, 1, 10000);
-  if (!fps.ok()) return UsageError(context, fps.status().message());
-  absl::StatusOr<std::vector<v1::Tag>> tags = ParseTags(args);
+struct UploadFlags {
+  std::string asf;
+  std::string amc;
+  std::string name;
+  std::string label;
+  std::string subject;
+  double fps = 120;
+  std::vector<std::string> tags;
+};
+
+int RunUpload(CommandContext& context, const UploadFlags& flags) {
+  absl::StatusOr<std::vector<v1::Tag>> tags = ParseTags(flags.tags);
   if (!tags.ok()) return UsageError(context, tags.status().message());
 
-  const std::string amc_path = args.Get("amc");
-  absl::StatusOr<std::string> asf_text = ReadTextFile(args.Get("asf"));
+  const std::string& amc_path = flags.amc;
+  absl::StatusOr<std::string> asf_text = ReadTextFile(flags.asf);
   if (!asf_text.ok()) return ReportError(context, "upload", asf_text.status());
   v1::ClipMetadata metadata;
-  metadata.set_name(args.Get("name", std::filesystem::path(amc_path).filename().string()));
+  metadata.set_name(flags.name.empty() ? std::filesystem::path(amc_path).filename().string()
+                                       : flags.name);
   metadata.set_asf_text(*std::move(asf_text));
-  metadata.set_fps(*fps);
-  metadata.set_label(args.Get("label"));
-  metadata.set_subject(args.Get("subject"));
+  metadata.set_fps(flags.fps);
+  metadata.set_label(flags.label);
+  metadata.set_subject(flags.subject);
   for (v1::Tag& tag : *tags) *metadata.add_tags() = std::move(tag);
 
   absl::StatusOr<v1::UploadClipResponse> response = context.client.UploadClip(metadata, amc_path);
@@ -95,17 +91,15 @@ int RunUpload(CommandContext& context, const ParsedArgs& args) {
       "id         %d (%s)\nname       %s\nframes     %d (%s)\nwindows    %d\n"
       "skeleton   %d\ncodebook   %d\nsymbols    %s\nhistogram  %s\n",
       response->clip_id(), response->created() ? "new" : "already stored", metadata.name(),
-      response->frame_count(), DurationText(response->frame_count(), *fps), windows,
+      response->frame_count(), DurationText(response->frame_count(), flags.fps), windows,
       response->skeleton_id(), response->codebook_version(), RunLengthText(response->symbols()),
       HistogramText(response->histogram()));
   return kExitOk;
 }
 
-int RunGet(CommandContext& context, const ParsedArgs& args) {
-  absl::StatusOr<int64_t> id = ClipIdArgument(args);
-  if (!id.ok()) return UsageError(context, id.status().message());
-  absl::StatusOr<v1::GetClipResponse> response = context.client.GetClip(*id);
-  if (!response.ok()) return ReportError(context, absl::StrCat("get ", *id), response.status());
+int RunGet(CommandContext& context, int64_t id) {
+  absl::StatusOr<v1::GetClipResponse> response = context.client.GetClip(id);
+  if (!response.ok()) return ReportError(context, absl::StrCat("get ", id), response.status());
   const v1::ClipSummary& clip = response->clip();
   if (context.json) {
     JsonWriter json;
@@ -129,35 +123,36 @@ int RunGet(CommandContext& context, const ParsedArgs& args) {
   return kExitOk;
 }
 
-int RunList(CommandContext& context, const ParsedArgs& args) {
-  if (!args.positionals().empty()) {
-    return UsageError(context, absl::StrCat("unexpected argument \"", args.positionals()[0], "\""));
-  }
-  const absl::StatusOr<int64_t> limit = args.GetInt("limit", 100, 0, INT32_MAX);
-  if (!limit.ok()) return UsageError(context, limit.status().message());
-  absl::StatusOr<v1::ClipFilter> filter = ParseFilter(args);
+struct ListFlags {
+  FilterFlags filter;
+  int64_t limit = 100;
+  std::string page_token;
+};
+
+int RunList(CommandContext& context, const ListFlags& flags) {
+  const int64_t limit = flags.limit;
+  absl::StatusOr<v1::ClipFilter> filter = ParseFilter(flags.filter);
   if (!filter.ok()) return UsageError(context, filter.status().message());
 
   // Pages through the listing until --limit clips (0: all) have been collected.
   std::vector<v1::ClipSummary> clips;
   v1::ListClipsRequest request;
   *request.mutable_filter() = *filter;
-  request.set_page_token(args.Get("page-token"));
+  request.set_page_token(flags.page_token);
   std::string next_page_token;
   do {
-    if (*limit > 0) {
-      request.set_page_size(static_cast<uint32_t>(std::min<int64_t>(*limit - clips.size(), 1000)));
+    if (limit > 0) {
+      request.set_page_size(static_cast<uint32_t>(std::min<int64_t>(limit - clips.size(), 1000)));
     }
     absl::StatusOr<v1::ListClipsResponse> page = context.client.ListClips(request);
     if (!page.ok()) return ReportError(context, "list", page.status());
     for (v1::ClipSummary& clip : *page->mutable_clips()) {
-      if (*limit > 0 && static_cast<int64_t>(clips.size()) >= *limit) break;
+      if (limit > 0 && static_cast<int64_t>(clips.size()) >= limit) break;
       clips.push_back(std::move(clip));
     }
     next_page_token = page->next_page_token();
     request.set_page_token(next_page_token);
-  } while (!next_page_token.empty() &&
-           (*limit == 0 || static_cast<int64_t>(clips.size()) < *limit));
+  } while (!next_page_token.empty() && (limit == 0 || static_cast<int64_t>(clips.size()) < limit));
 
   if (context.json) {
     JsonWriter json;
@@ -191,22 +186,25 @@ int RunList(CommandContext& context, const ParsedArgs& args) {
   return kExitOk;
 }
 
-int RunDelete(CommandContext& context, const ParsedArgs& args) {
-  absl::StatusOr<int64_t> id = ClipIdArgument(args);
-  if (!id.ok()) return UsageError(context, id.status().message());
-  const absl::Status status = context.client.DeleteClip(*id);
-  if (!status.ok()) return ReportError(context, absl::StrCat("delete ", *id), status);
+int RunDelete(CommandContext& context, int64_t id) {
+  const absl::Status status = context.client.DeleteClip(id);
+  if (!status.ok()) return ReportError(context, absl::StrCat("delete ", id), status);
   if (context.json) {
     JsonWriter json;
-    json.BeginObject().Key("id").Int(*id).Key("deleted").Bool(true).EndObject();
+    json.BeginObject().Key("id").Int(id).Key("deleted").Bool(true).EndObject();
     context.out << json.text() << "\n";
   } else {
-    context.out << "deleted clip " << *id << "\n";
+    context.out << "deleted clip " << id << "\n";
   }
   return kExitOk;
 }
 
-const FlagSpec kTagFlag{"tag", '\0', "KEY=VALUE", "annotate the clip", /*repeated=*/true};
+// A command whose one argument is a clip id.
+CommandRunner DeclareClipIdCommand(CLI::App& app, int (*run)(CommandContext&, int64_t)) {
+  auto id = std::make_shared<int64_t>(0);
+  AddInteger(app, "ID", id.get(), 1, INT64_MAX, "ID", "the clip's id")->required();
+  return [id, run](CommandContext& context) { return run(context, *id); };
+}
 
 }  // namespace
 
@@ -218,15 +216,19 @@ Command UploadCommand() {
               "Uploads one AMC clip with its ASF skeleton. Prints the clip's id, frame "
               "count and run-length symbol sequence (an identical clip already stored "
               "is returned, not stored twice).",
-          .flags = {{"asf", '\0', "FILE", "ASF skeleton the clip was recorded with (required)"},
-                    {"amc", '\0', "FILE", "AMC motion file (required)"},
-                    {"name", '\0', "NAME", "clip name (default: the AMC file name)"},
-                    {"label", '\0', "LABEL", "category label, e.g. walk"},
-                    {"subject", '\0', "SUBJECT", "subject identifier"},
-                    {"fps", '\0', "FPS", "frame rate of the AMC file (default 120)"},
-                    kTagFlag},
           .default_deadline = absl::Seconds(120),
-          .run = RunUpload};
+          .declare = [](CLI::App& app) -> CommandRunner {
+            auto flags = std::make_shared<UploadFlags>();
+            AddText(app, "--asf", &flags->asf, "FILE", "ASF skeleton the clip was recorded with")
+                ->required();
+            AddText(app, "--amc", &flags->amc, "FILE", "AMC motion file")->required();
+            AddText(app, "--name", &flags->name, "NAME", "clip name (default: the AMC file name)");
+            AddText(app, "--label", &flags->label, "LABEL", "category label, e.g. walk");
+            AddText(app, "--subject", &flags->subject, "SUBJECT", "subject identifier");
+            AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the AMC file");
+            AddTexts(app, "--tag", &flags->tags, "KEY=VALUE", "annotate the clip");
+            return [flags](CommandContext& context) { return RunUpload(context, *flags); };
+          }};
 }
 
 Command GetCommand() {
@@ -234,8 +236,7 @@ Command GetCommand() {
           .brief = "show one stored clip",
           .usage = "get ID",
           .summary = "Shows one stored clip: metadata, symbol sequence and histogram.",
-          .flags = {},
-          .run = RunGet};
+          .declare = [](CLI::App& app) { return DeclareClipIdCommand(app, RunGet); }};
 }
 
 Command ListCommand() {
@@ -243,12 +244,15 @@ Command ListCommand() {
           .brief = "list stored clips",
           .usage = "list [--label L] [--subject S] [--tag K=V] [--limit N]",
           .summary = "Lists stored clips in increasing id order.",
-          .flags = {{"label", '\0', "LABEL", "only clips with this label"},
-                    {"subject", '\0', "SUBJECT", "only clips of this subject"},
-                    {"tag", '\0', "KEY=VALUE", "only clips with this tag", /*repeated=*/true},
-                    {"limit", '\0', "N", "list at most N clips, 0 for all (default 100)"},
-                    {"page-token", '\0', "TOKEN", "continue a listing cut by --limit"}},
-          .run = RunList};
+          .declare = [](CLI::App& app) -> CommandRunner {
+            auto flags = std::make_shared<ListFlags>();
+            AddFilterFlags(app, &flags->filter, "only clips");
+            AddInteger(app, "--limit", &flags->limit, 0, INT32_MAX, "N",
+                       "list at most N clips, 0 for all");
+            AddText(app, "--page-token", &flags->page_token, "TOKEN",
+                    "continue a listing cut by --limit");
+            return [flags](CommandContext& context) { return RunList(context, *flags); };
+          }};
 }
 
 Command DeleteCommand() {
@@ -256,8 +260,7 @@ Command DeleteCommand() {
           .brief = "delete a stored clip",
           .usage = "delete ID",
           .summary = "Deletes a stored clip and everything derived from it.",
-          .flags = {},
-          .run = RunDelete};
+          .declare = [](CLI::App& app) { return DeclareClipIdCommand(app, RunDelete); }};
 }
 
 }  // namespace motionq::cli

@@ -5,6 +5,7 @@
 #ifndef MOTIONQ_CLIENT_CLI_COMMAND_H_
 #define MOTIONQ_CLIENT_CLI_COMMAND_H_
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -13,9 +14,9 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
-#include "client/cli/flags.h"
 #include "client/motionq_client.h"
 #include "motionq/v1/common.pb.h"
+#include "util/command_line.h"
 
 namespace motionq::cli {
 
@@ -27,20 +28,22 @@ struct CommandContext {
   bool json = false;
   // Whether `out` is a terminal (progress bars redraw in place only there).
   bool interactive = false;
-  // The command being run, for its usage line in error messages.
-  const struct Command* command = nullptr;
+  // The parsed command line, for the command's usage line in error messages.
+  const CommandLine* command_line = nullptr;
 };
+
+// Runs a command whose flags have been parsed; returns the exit code.
+using CommandRunner = std::function<int(CommandContext& context)>;
 
 struct Command {
   std::string name;
   std::string brief;    // one line for the command list
   std::string usage;    // after "motionq ", e.g. "get ID"
   std::string summary;  // one paragraph for the command's --help
-  std::vector<FlagSpec> flags;
   // Deadline when --deadline is not given.
   absl::Duration default_deadline = absl::Seconds(30);
-  // Returns the exit code.
-  int (*run)(CommandContext& context, const ParsedArgs& args);
+  // Adds the command's flags to `app`, bound to variables the returned runner owns.
+  std::function<CommandRunner(CLI::App& app)> declare;
 };
 
 // Prints `message` and the command's usage line on `err`; returns kExitUsage.
@@ -50,10 +53,18 @@ int UsageError(CommandContext& context, absl::string_view message);
 // and, with --json, {"error": {"code", "message"}} on `out`; returns ExitCodeFor(status).
 int ReportError(CommandContext& context, absl::string_view what, const absl::Status& status);
 
-// The repeatable --tag KEY=VALUE flag as Tag messages; INVALID_ARGUMENT for a malformed one.
-absl::StatusOr<std::vector<v1::Tag>> ParseTags(const ParsedArgs& args);
-// --label, --subject and --tag as a filter.
-absl::StatusOr<v1::ClipFilter> ParseFilter(const ParsedArgs& args);
+// The filter flags --label, --subject and the repeatable --tag KEY=VALUE; `whose` completes
+// their help ("only hits").
+struct FilterFlags {
+  std::string label;
+  std::string subject;
+  std::vector<std::string> tags;
+};
+void AddFilterFlags(CLI::App& app, FilterFlags* flags, absl::string_view whose);
+// KEY=VALUE texts as Tag messages; INVALID_ARGUMENT naming --tag for a malformed one.
+absl::StatusOr<std::vector<v1::Tag>> ParseTags(const std::vector<std::string>& texts);
+// The filter flags as a filter.
+absl::StatusOr<v1::ClipFilter> ParseFilter(const FilterFlags& flags);
 // Reads a whole (small) text file such as an ASF skeleton; errno-based status with the path.
 absl::StatusOr<std::string> ReadTextFile(const std::string& path);
 // Writes `text` to `path` (replacing it); errno-based status with the path.

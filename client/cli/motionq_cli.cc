@@ -1,15 +1,14 @@
 #include "client/cli/motionq_cli.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "absl/strings/str_split.h"
 #include "client/channel.h"
 #include "client/cli/command.h"
 #include "client/cli/exit_code.h"
@@ -17,25 +16,6 @@
 
 namespace motionq::cli {
 namespace {
-
-constexpr absl::string_view kShortUsage =
-    "Usage: motionq [global options] COMMAND [options]\n"
-    "Run 'motionq --help' for the commands.\n";
-
-const std::vector<FlagSpec>& GlobalFlags() {
-  static const auto* flags = new std::vector<FlagSpec>{
-      {"server", '\0', "HOST:PORT",
-       "server address (default: $MOTIONQ_SERVER, else 127.0.0.1:50051)"},
-      {"json", '\0', "", "print one JSON object instead of text"},
-      {"deadline", '\0', "SECONDS", "time limit of each call, retries included"},
-      {"token", '\0', "TOKEN", "bearer token sent with every call (default: $MOTIONQ_TOKEN)"},
-      {"ca-file", '\0', "PEM", "use TLS, trusting this CA (default: $MOTIONQ_CA_FILE)"},
-      {"cert", '\0', "PEM", "client certificate for mutual TLS (default: $MOTIONQ_CERT)"},
-      {"key", '\0', "PEM", "its private key (default: $MOTIONQ_KEY)"},
-      {"help", 'h', "", "show this help and exit"},
-  };
-  return *flags;
-}
 
 const std::vector<Command>& Commands() {
   static const auto* commands = new std::vector<Command>{
@@ -45,77 +25,40 @@ const std::vector<Command>& Commands() {
   return *commands;
 }
 
-std::string MainHelp() {
-  std::string text =
-      "Usage: motionq [global options] COMMAND [options]\n"
-      "\n"
-      "Client of motionq-server: uploads motion capture clips (ASF skeleton + AMC motion),\n"
-      "searches for similar motions and inspects the database.\n"
-      "\n"
-      "Commands:\n";
-  for (const Command& command : Commands()) {
-    absl::StrAppendFormat(&text, "  %-11s %s\n", command.name, command.brief);
-  }
-  absl::StrAppend(&text, "\nGlobal options (before or after the command):\n",
-                  FlagHelp(GlobalFlags()),
-                  "\nRun 'motionq COMMAND --help' for a command's options.\n\n", kExitCodeHelp);
-  return text;
-}
+struct GlobalFlags {
+  std::string server{client::kDefaultServerAddress};
+  bool json = false;
+  double deadline_seconds = 0;
+  CLI::Option* deadline = nullptr;
+  std::string token;
+  std::string ca_file;
+  std::string cert;
+  std::string key;
+};
 
-// `paragraph` broken into lines of at most `width` characters at spaces.
-std::string Wrap(const std::string& paragraph, std::size_t width) {
-  std::string text, line;
-  for (absl::string_view word : absl::StrSplit(paragraph, ' ', absl::SkipEmpty())) {
-    if (!line.empty() && line.size() + 1 + word.size() > width) {
-      absl::StrAppend(&text, line, "\n");
-      line.clear();
-    }
-    absl::StrAppend(&line, line.empty() ? "" : " ", word);
-  }
-  absl::StrAppend(&text, line, "\n");
-  return text;
-}
-
-std::string CommandHelp(const Command& command) {
-  std::string text =
-      absl::StrCat("Usage: motionq ", command.usage, "\n\n", Wrap(command.summary, 78));
-  if (!command.flags.empty()) absl::StrAppend(&text, "\nOptions:\n", FlagHelp(command.flags));
-  absl::StrAppend(&text, "\nGlobal options:\n", FlagHelp(GlobalFlags()),
-                  absl::StrFormat("  (default deadline of this command: %s)\n",
-                                  absl::FormatDuration(command.default_deadline)),
-                  "\n", kExitCodeHelp);
-  return text;
-}
-
-// The first argument that is neither a global flag nor a global flag's value.
-int FindCommandIndex(const std::vector<std::string>& args) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    if (arg == "--") return i + 1 < args.size() ? static_cast<int>(i + 1) : -1;
-    if (arg.size() < 2 || arg[0] != '-') return static_cast<int>(i);
-    if (arg.find('=') != std::string::npos) continue;
-    for (const FlagSpec& spec : GlobalFlags()) {
-      if (!spec.value_name.empty() && arg == "--" + spec.name) ++i;
-    }
-  }
-  return -1;
-}
-
-}  // namespace
-
-namespace {
-
-int PrintUsageError(const Command& command, std::ostream& err, absl::string_view message) {
-  err << "motionq " << command.name << ": " << message << "\n"
-      << "Usage: motionq " << command.usage << "\n"
-      << "Run 'motionq " << command.name << " --help' for details.\n";
-  return kExitUsage;
+void AddGlobalFlags(CommandLine& line, GlobalFlags* flags) {
+  CLI::App& app = line.app();
+  line.FallBackOn(AddText(app, "--server", &flags->server, "HOST:PORT", "server address"),
+                  "MOTIONQ_SERVER");
+  AddSwitch(app, "--json", &flags->json, "print one JSON object instead of text");
+  flags->deadline = AddNumber(app, "--deadline", &flags->deadline_seconds, 0.001, 86400, "SECONDS",
+                              "time limit of each call, retries included")
+                        ->default_str("the command's");
+  line.FallBackOn(
+      AddText(app, "--token", &flags->token, "TOKEN", "bearer token sent with every call"),
+      "MOTIONQ_TOKEN");
+  line.FallBackOn(AddText(app, "--ca-file", &flags->ca_file, "PEM", "use TLS, trusting this CA"),
+                  "MOTIONQ_CA_FILE");
+  line.FallBackOn(AddText(app, "--cert", &flags->cert, "PEM", "client certificate for mutual TLS"),
+                  "MOTIONQ_CERT");
+  line.FallBackOn(AddText(app, "--key", &flags->key, "PEM", "its private key"), "MOTIONQ_KEY");
 }
 
 }  // namespace
 
 int UsageError(CommandContext& context, absl::string_view message) {
-  return PrintUsageError(*context.command, context.err, message);
+  context.err << context.command_line->UsageError(message);
+  return kExitUsage;
 }
 
 int ReportError(CommandContext& context, absl::string_view what, const absl::Status& status) {
@@ -141,9 +84,15 @@ int ReportError(CommandContext& context, absl::string_view what, const absl::Sta
   return ExitCodeFor(status);
 }
 
-absl::StatusOr<std::vector<v1::Tag>> ParseTags(const ParsedArgs& args) {
+void AddFilterFlags(CLI::App& app, FilterFlags* flags, absl::string_view whose) {
+  AddText(app, "--label", &flags->label, "LABEL", absl::StrCat(whose, " with this label"));
+  AddText(app, "--subject", &flags->subject, "SUBJECT", absl::StrCat(whose, " of this subject"));
+  AddTexts(app, "--tag", &flags->tags, "KEY=VALUE", absl::StrCat(whose, " with this tag"));
+}
+
+absl::StatusOr<std::vector<v1::Tag>> ParseTags(const std::vector<std::string>& texts) {
   std::vector<v1::Tag> tags;
-  for (const std::string& text : args.GetAll("tag")) {
+  for (const std::string& text : texts) {
     const auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0) {
       return absl::InvalidArgumentError(
@@ -156,11 +105,11 @@ absl::StatusOr<std::vector<v1::Tag>> ParseTags(const ParsedArgs& args) {
   return tags;
 }
 
-absl::StatusOr<v1::ClipFilter> ParseFilter(const ParsedArgs& args) {
+absl::StatusOr<v1::ClipFilter> ParseFilter(const FilterFlags& flags) {
   v1::ClipFilter filter;
-  filter.set_label(args.Get("label"));
-  filter.set_subject(args.Get("subject"));
-  absl::StatusOr<std::vector<v1::Tag>> tags = ParseTags(args);
+  filter.set_label(flags.label);
+  filter.set_subject(flags.subject);
+  absl::StatusOr<std::vector<v1::Tag>> tags = ParseTags(flags.tags);
   if (!tags.ok()) return tags.status();
   for (v1::Tag& tag : *tags) *filter.add_tags() = std::move(tag);
   return filter;
@@ -186,77 +135,64 @@ absl::Status WriteTextFile(const std::string& path, absl::string_view text) {
 
 int RunMotionq(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                bool interactive) {
-  const int command_index = FindCommandIndex(args);
-  if (command_index < 0) {
-    absl::StatusOr<ParsedArgs> globals = ParseFlags(GlobalFlags(), args);
-    if (globals.ok() && globals->Has("help")) {
-      out << MainHelp();
-      return kExitOk;
-    }
-    err << "motionq: " << (globals.ok() ? "no command given" : globals.status().message()) << "\n"
-        << kShortUsage;
+  CommandLine line("motionq [global options] COMMAND [options]",
+                   "Client of motionq-server: uploads motion capture clips (ASF skeleton + AMC "
+                   "motion), searches for similar motions and inspects the database.");
+  GlobalFlags globals;
+  AddGlobalFlags(line, &globals);
+  line.app().footer(
+      absl::StrCat("Run 'motionq COMMAND --help' for a command's options.\n\n", kExitCodeHelp));
+  std::vector<CLI::App*> apps;
+  std::vector<CommandRunner> runners;
+  for (const Command& command : Commands()) {
+    CLI::App& app = line.AddCommand(command.name, command.brief,
+                                    absl::StrCat("motionq ", command.usage), command.summary);
+    app.footer(absl::StrCat(
+        "Default deadline of this command: ", absl::FormatDuration(command.default_deadline),
+        ".\n\n", kExitCodeHelp));
+    apps.push_back(&app);
+    runners.push_back(command.declare(app));
+  }
+  // "motionq help" is "motionq --help".
+  const std::vector<std::string> help = {"--help"};
+  absl::StatusOr<CommandLine::Outcome> outcome =
+      line.Parse(args.size() == 1 && args[0] == "help" ? help : args);
+  if (!outcome.ok()) {
+    err << line.UsageError(outcome.status().message());
     return kExitUsage;
   }
-  const std::string& name = args[command_index];
-  const Command* command = nullptr;
-  for (const Command& candidate : Commands()) {
-    if (candidate.name == name) command = &candidate;
-  }
-  if (command == nullptr) {
-    if (name == "help") {
-      out << MainHelp();
-      return kExitOk;
-    }
-    err << "motionq: unknown command \"" << name << "\"\n" << kShortUsage;
-    return kExitUsage;
-  }
-
-  std::vector<FlagSpec> specs = command->flags;
-  specs.insert(specs.end(), GlobalFlags().begin(), GlobalFlags().end());
-  std::vector<std::string> rest = args;
-  rest.erase(rest.begin() + command_index);
-  // Arguments after a "--" that preceded the command stay positional.
-  if (command_index > 0 && args[command_index - 1] == "--") {
-    rest.erase(rest.begin() + command_index - 1);
-  }
-  absl::StatusOr<ParsedArgs> parsed = ParseFlags(specs, rest);
-
-  if (!parsed.ok()) return PrintUsageError(*command, err, parsed.status().message());
-  if (parsed->Has("help")) {
-    out << CommandHelp(*command);
+  if (*outcome == CommandLine::Outcome::kHelp) {
+    out << line.Help();
     return kExitOk;
   }
-
-  const std::string server = client::ResolveServerAddress(parsed->Get("server"));
-  client::ClientOptions options;
-  options.deadline = command->default_deadline;
-  absl::StatusOr<double> deadline_seconds = parsed->GetDouble("deadline", 0, 0.001, 86400);
-  if (!deadline_seconds.ok()) {
-    return PrintUsageError(*command, err, deadline_seconds.status().message());
+  if (line.command() == nullptr) {
+    err << line.UsageError("no command given");
+    return kExitUsage;
   }
-  const auto flag_or_env = [&](const char* flag, const char* variable) {
-    if (parsed->Has(flag)) return parsed->Get(flag);
-    const char* value = std::getenv(variable);
-    return std::string(value != nullptr ? value : "");
-  };
+  const std::size_t index = std::find(apps.begin(), apps.end(), line.command()) - apps.begin();
+  const Command& command = Commands()[index];
+
+  client::ClientOptions options;
+  options.deadline = globals.deadline->count() > 0 ? absl::Seconds(globals.deadline_seconds)
+                                                   : command.default_deadline;
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-      client::CreateChannel({.target = server,
-                             .security = {.token = flag_or_env("token", "MOTIONQ_TOKEN"),
-                                          .ca_file = flag_or_env("ca-file", "MOTIONQ_CA_FILE"),
-                                          .cert_file = flag_or_env("cert", "MOTIONQ_CERT"),
-                                          .key_file = flag_or_env("key", "MOTIONQ_KEY")}});
+      client::CreateChannel({.target = globals.server,
+                             .security = {.token = globals.token,
+                                          .ca_file = globals.ca_file,
+                                          .cert_file = globals.cert,
+                                          .key_file = globals.key}});
   if (absl::IsInvalidArgument(channel.status())) {
-    return PrintUsageError(*command, err, channel.status().message());
+    err << line.UsageError(channel.status().message());
+    return kExitUsage;
   }
   if (!channel.ok()) {
     err << "motionq: " << absl::StatusCodeToString(channel.status().code()) << ": "
         << channel.status().message() << "\n";
     return ExitCodeFor(channel.status());
   }
-  if (parsed->Has("deadline")) options.deadline = absl::Seconds(*deadline_seconds);
   client::Client client(*std::move(channel), options);
-  CommandContext context{client, server, out, err, parsed->Has("json"), interactive, command};
-  return command->run(context, *parsed);
+  CommandContext context{client, globals.server, out, err, globals.json, interactive, &line};
+  return runners[index](context);
 }
 
 }  // namespace motionq::cli

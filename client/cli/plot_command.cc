@@ -11,19 +11,17 @@
 namespace motionq::cli {
 namespace {
 
-int RunPlot(CommandContext& context, const ParsedArgs& args) {
-  if (args.positionals().size() != 1) {
-    return UsageError(context, absl::StrCat("expected one clip ID, got ", args.positionals().size(),
-                                            " arguments"));
-  }
-  const absl::StatusOr<int64_t> id = ParseInt(args.positionals()[0], "clip ID", 1, INT64_MAX);
-  if (!id.ok()) return UsageError(context, id.status().message());
-  if (!args.Has("out")) return UsageError(context, "--out FILE.svg is required");
+struct PlotFlags {
+  int64_t id = 0;
+  std::string out;
+};
 
-  absl::StatusOr<v1::GetClipResponse> response = context.client.GetClip(*id);
-  if (!response.ok()) return ReportError(context, absl::StrCat("plot ", *id), response.status());
+int RunPlot(CommandContext& context, const PlotFlags& flags) {
+  const int64_t id = flags.id;
+  absl::StatusOr<v1::GetClipResponse> response = context.client.GetClip(id);
+  if (!response.ok()) return ReportError(context, absl::StrCat("plot ", id), response.status());
   absl::StatusOr<v1::GetStatsResponse> stats = context.client.GetStats();
-  if (!stats.ok()) return ReportError(context, absl::StrCat("plot ", *id), stats.status());
+  if (!stats.ok()) return ReportError(context, absl::StrCat("plot ", id), stats.status());
 
   const v1::ClipSummary& clip = response->clip();
   client::ClipPlot plot{.name = clip.name(),
@@ -41,14 +39,14 @@ int RunPlot(CommandContext& context, const ParsedArgs& args) {
     plot.window_seconds = stats->active_codebook().features().window_seconds();
     plot.stride_seconds = stats->active_codebook().features().stride_seconds();
   }
-  const std::string out_path = args.Get("out");
+  const std::string& out_path = flags.out;
   const absl::Status written = WriteTextFile(out_path, client::RenderClipSvg(plot));
-  if (!written.ok()) return ReportError(context, absl::StrCat("plot ", *id), written);
+  if (!written.ok()) return ReportError(context, absl::StrCat("plot ", id), written);
   if (context.json) {
     client::JsonWriter json;
     json.BeginObject()
         .Key("id")
-        .Int(*id)
+        .Int(id)
         .Key("out")
         .String(out_path)
         .Key("runs")
@@ -67,15 +65,20 @@ int RunPlot(CommandContext& context, const ParsedArgs& args) {
 }  // namespace
 
 Command PlotCommand() {
-  return {.name = "plot",
-          .brief = "draw a clip's symbol timeline and histogram as SVG",
-          .usage = "plot ID --out FILE.svg",
-          .summary =
-              "Draws a stored clip as SVG: its symbol timeline (time on x, one colour "
-              "per symbol) above its 8-bin symbol histogram, with name, label and "
-              "duration.",
-          .flags = {{"out", 'o', "FILE.svg", "where to write the picture (required)"}},
-          .run = RunPlot};
+  return {
+      .name = "plot",
+      .brief = "draw a clip's symbol timeline and histogram as SVG",
+      .usage = "plot ID --out FILE.svg",
+      .summary =
+          "Draws a stored clip as SVG: its symbol timeline (time on x, one colour "
+          "per symbol) above its 8-bin symbol histogram, with name, label and "
+          "duration.",
+      .declare = [](CLI::App& app) -> CommandRunner {
+        auto flags = std::make_shared<PlotFlags>();
+        AddInteger(app, "ID", &flags->id, 1, INT64_MAX, "ID", "the clip's id")->required();
+        AddText(app, "-o,--out", &flags->out, "FILE.svg", "where to write the picture")->required();
+        return [flags](CommandContext& context) { return RunPlot(context, *flags); };
+      }};
 }
 
 }  // namespace motionq::cli

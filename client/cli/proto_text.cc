@@ -6,6 +6,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/symbol_names.h"
+#include "util/option_names.h"
 
 namespace motionq::cli {
 
@@ -89,49 +90,48 @@ void WriteClipMembersJson(client::JsonWriter& json, const v1::ClipSummary& clip)
   WriteHistogramJson(json, clip.histogram());
 }
 
-absl::string_view MetricName(v1::Metric metric) {
-  switch (metric) {
-    case v1::METRIC_L1:
-      return "l1";
-    case v1::METRIC_L2:
-      return "l2";
-    case v1::METRIC_CHI_SQUARE:
-      return "chi2";
-    case v1::METRIC_INTERSECTION:
-      return "intersection";
-    default:
-      return "default";
-  }
+namespace {
+
+// The name of entry `value - 1` of `names` ("default" for any other value): motionq.v1.Metric
+// and motionq.v1.Rerank number their values as the name tables do, from 1.
+absl::string_view NameOf(std::span<const OptionName> names, int value) {
+  if (value < 1 || value > static_cast<int>(names.size())) return "default";
+  const std::string_view name = names[value - 1].name;
+  return absl::string_view(name.data(), name.size());
 }
+
+template <typename Enum>
+absl::StatusOr<Enum> ValueNamed(std::span<const OptionName> names, absl::string_view flag,
+                                absl::string_view name) {
+  if (auto value = FindOption<Enum>(names, std::string_view(name.data(), name.size()), 1)) {
+    return *value;
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat(flag, ": expected ", OptionNameList(names), ", got \"", name, "\""));
+}
+
+}  // namespace
+
+absl::string_view MetricName(v1::Metric metric) { return NameOf(kMetricNames, metric); }
 
 absl::StatusOr<v1::Metric> ParseMetric(absl::string_view name) {
-  for (v1::Metric metric :
-       {v1::METRIC_CHI_SQUARE, v1::METRIC_L1, v1::METRIC_L2, v1::METRIC_INTERSECTION}) {
-    if (name == MetricName(metric)) return metric;
-  }
-  return absl::InvalidArgumentError(
-      absl::StrCat("--metric: expected chi2, l1, l2 or intersection, got \"", name, "\""));
+  return ValueNamed<v1::Metric>(kMetricNames, "--metric", name);
 }
 
-absl::string_view RerankName(v1::Rerank rerank) {
-  switch (rerank) {
-    case v1::RERANK_NONE:
-      return "none";
-    case v1::RERANK_DTW_FEATURES:
-      return "dtw-features";
-    case v1::RERANK_DTW_SYMBOLS:
-      return "dtw-symbols";
-    default:
-      return "default";
-  }
-}
+absl::string_view RerankName(v1::Rerank rerank) { return NameOf(kRerankNames, rerank); }
 
 absl::StatusOr<v1::Rerank> ParseRerank(absl::string_view name) {
-  for (v1::Rerank rerank : {v1::RERANK_NONE, v1::RERANK_DTW_FEATURES, v1::RERANK_DTW_SYMBOLS}) {
-    if (name == RerankName(rerank)) return rerank;
-  }
-  return absl::InvalidArgumentError(
-      absl::StrCat("--rerank: expected none, dtw-features or dtw-symbols, got \"", name, "\""));
+  return ValueNamed<v1::Rerank>(kRerankNames, "--rerank", name);
 }
+
+static_assert(kMetricNames[v1::METRIC_L1 - 1].name == "l1" &&
+              kMetricNames[v1::METRIC_L2 - 1].name == "l2" &&
+              kMetricNames[v1::METRIC_CHI_SQUARE - 1].name == "chi-square" &&
+              kMetricNames[v1::METRIC_INTERSECTION - 1].name == "intersection" &&
+              kMetricNames.size() == v1::Metric_MAX);
+static_assert(kRerankNames[v1::RERANK_NONE - 1].name == "none" &&
+              kRerankNames[v1::RERANK_DTW_FEATURES - 1].name == "dtw-features" &&
+              kRerankNames[v1::RERANK_DTW_SYMBOLS - 1].name == "dtw-symbols" &&
+              kRerankNames.size() == v1::Rerank_MAX);
 
 }  // namespace motionq::cli

@@ -37,7 +37,8 @@ void WriteSymbolsJson(client::JsonWriter& json, const SymbolRuns& runs);
 // members only, so that callers can add their own.
 void WriteClipMembersJson(client::JsonWriter& json, const v1::ClipSummary& clip);
 
-// "chi2", "l1", "l2", "intersection"; and back (INVALID_ARGUMENT for another name).
+// The names of util/option_names.h ("chi-square", ...); and back, old names included
+// (INVALID_ARGUMENT for another name).
 absl::string_view MetricName(v1::Metric metric);
 absl::StatusOr<v1::Metric> ParseMetric(absl::string_view name);
 // "none", "dtw-features", "dtw-symbols"; and back.

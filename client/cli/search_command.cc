@@ -11,6 +11,7 @@
 #include "client/json_writer.h"
 #include "client/svg_plot.h"
 #include "client/table_printer.h"
+#include "util/option_names.h"
 
 namespace motionq::cli {
 namespace {
@@ -78,73 +79,76 @@ absl::Status WriteSvg(const v1::SearchResponse& response, const std::string& que
   return WriteTextFile(path, client::RenderSearchSvg(query, hits));
 }
 
-int RunSearch(CommandContext& context, const ParsedArgs& args) {
-  if (!args.positionals().empty()) {
-    return UsageError(context, absl::StrCat("unexpected argument \"", args.positionals()[0], "\""));
-  }
-  const bool by_id = args.Has("id");
-  const bool by_example = args.Has("asf") || args.Has("amc");
+struct SearchFlags {
+  int64_t id = 0;  // 0: not given
+  std::string asf;
+  std::string amc;
+  double fps = 120;
+  int top_k = 5;
+  std::string metric = "chi-square";
+  std::string rerank = "dtw-features";
+  int rerank_candidates = 0;
+  FilterFlags filter;
+  bool include_self = false;
+  std::string svg;
+};
+
+int RunSearch(CommandContext& context, const SearchFlags& flags) {
+  const bool by_id = flags.id > 0;
+  const bool by_example = !flags.asf.empty() || !flags.amc.empty();
   if (by_id == by_example) {
     return UsageError(context, "give either --id ID or both --asf and --amc");
   }
-  if (by_example && !(args.Has("asf") && args.Has("amc"))) {
+  if (by_example && (flags.asf.empty() || flags.amc.empty())) {
     return UsageError(context, "--asf and --amc go together");
   }
-  const absl::StatusOr<int64_t> id = args.GetInt("id", 0, 1, INT64_MAX);
-  const absl::StatusOr<int64_t> top_k = args.GetInt("top-k", 5, 1, 1000);
-  const absl::StatusOr<int64_t> candidates = args.GetInt("candidates", 0, 0, 100000);
-  const absl::StatusOr<double> fps = args.GetDouble("fps", 120, 1, 10000);
-  absl::StatusOr<v1::Metric> metric = ParseMetric(args.Get("metric", "chi2"));
-  absl::StatusOr<v1::Rerank> rerank = ParseRerank(args.Get("rerank", "dtw-features"));
-  absl::StatusOr<v1::ClipFilter> filter = ParseFilter(args);
-  for (const absl::Status& status : {id.status(), top_k.status(), candidates.status(), fps.status(),
-                                     metric.status(), rerank.status(), filter.status()}) {
-    if (!status.ok()) return UsageError(context, status.message());
-  }
+  absl::StatusOr<v1::ClipFilter> filter = ParseFilter(flags.filter);
+  if (!filter.ok()) return UsageError(context, filter.status().message());
   v1::SearchOptions options;
-  options.set_top_k(static_cast<uint32_t>(*top_k));
-  options.set_metric(*metric);
-  options.set_rerank(*rerank);
-  options.set_rerank_candidates(static_cast<uint32_t>(*candidates));
+  options.set_top_k(static_cast<uint32_t>(flags.top_k));
+  options.set_metric(ParseMetric(flags.metric).value_or(v1::METRIC_UNSPECIFIED));
+  options.set_rerank(ParseRerank(flags.rerank).value_or(v1::RERANK_UNSPECIFIED));
+  options.set_rerank_candidates(static_cast<uint32_t>(flags.rerank_candidates));
   *options.mutable_filter() = *filter;
-  options.set_include_self(args.Has("include-self"));
+  options.set_include_self(flags.include_self);
+  const int64_t id = flags.id;
 
   absl::StatusOr<v1::SearchResponse> response;
   std::string query_name;
   if (by_id) {
-    query_name = absl::StrCat("clip ", *id);
+    query_name = absl::StrCat("clip ", id);
     v1::SearchByIdRequest request;
-    request.set_clip_id(*id);
+    request.set_clip_id(id);
     *request.mutable_options() = options;
     response = context.client.SearchById(request);
   } else {
-    const std::string amc_path = args.Get("amc");
+    const std::string& amc_path = flags.amc;
     query_name = std::filesystem::path(amc_path).filename().string();
-    absl::StatusOr<std::string> asf_text = ReadTextFile(args.Get("asf"));
+    absl::StatusOr<std::string> asf_text = ReadTextFile(flags.asf);
     if (!asf_text.ok()) return ReportError(context, "search", asf_text.status());
     v1::ExampleMetadata metadata;
     metadata.set_asf_text(*std::move(asf_text));
-    metadata.set_fps(*fps);
+    metadata.set_fps(flags.fps);
     metadata.set_name(query_name);
     *metadata.mutable_options() = options;
     response = context.client.SearchByExample(metadata, amc_path);
   }
   if (!response.ok()) return ReportError(context, "search", response.status());
 
-  const std::string svg_path = args.Get("svg");
+  const std::string& svg_path = flags.svg;
   if (!svg_path.empty()) {
     // The picture names the stored query clip; without its name it still shows the id.
     std::string picture_name = query_name;
     if (by_id) {
-      absl::StatusOr<v1::GetClipResponse> query_clip = context.client.GetClip(*id);
+      absl::StatusOr<v1::GetClipResponse> query_clip = context.client.GetClip(id);
       if (query_clip.ok())
-        picture_name = absl::StrCat(query_clip->clip().name(), " (clip ", *id, ")");
+        picture_name = absl::StrCat(query_clip->clip().name(), " (clip ", id, ")");
     }
     const absl::Status written = WriteSvg(*response, picture_name, svg_path);
     if (!written.ok()) return ReportError(context, "search --svg", written);
   }
   if (context.json) {
-    PrintJson(context, *response, query_name, by_id ? *id : 0, svg_path);
+    PrintJson(context, *response, query_name, by_id ? id : 0, svg_path);
     return kExitOk;
   }
   client::TablePrinter table({{"rank", client::TablePrinter::Align::kRight},
@@ -165,28 +169,35 @@ int RunSearch(CommandContext& context, const ParsedArgs& args) {
 }  // namespace
 
 Command SearchCommand() {
-  return {
-      .name = "search",
-      .brief = "find the clips nearest to a stored or an example clip",
-      .usage = "search (--id ID | --asf SKELETON.asf --amc CLIP.amc) [-k N] [options]",
-      .summary =
-          "Finds the stored clips whose symbol histograms are nearest to a stored clip's "
-          "(--id) or to an example clip's (--asf/--amc, not stored). Prints rank, id, "
-          "name, label and distance, closest first.",
-      .flags = {{"id", '\0', "ID", "use the stored clip ID as the query"},
-                {"asf", '\0', "FILE", "skeleton of the example clip"},
-                {"amc", '\0', "FILE", "example clip"},
-                {"fps", '\0', "FPS", "frame rate of the example clip (default 120)"},
-                {"top-k", 'k', "N", "number of hits, 1 to 1000 (default 5)"},
-                {"metric", '\0', "NAME", "chi2 (default), l1, l2 or intersection"},
-                {"rerank", '\0', "NAME", "none, dtw-features (default) or dtw-symbols"},
-                {"candidates", '\0', "N", "histogram candidates to re-rank (default: server's)"},
-                {"label", '\0', "LABEL", "only hits with this label"},
-                {"subject", '\0', "SUBJECT", "only hits of this subject"},
-                {"tag", '\0', "KEY=VALUE", "only hits with this tag", /*repeated=*/true},
-                {"include-self", '\0', "", "with --id: let the query clip itself be a hit"},
-                {"svg", '\0', "FILE", "also draw the query's histogram beside each hit's"}},
-      .run = RunSearch};
+  return {.name = "search",
+          .brief = "find the clips nearest to a stored or an example clip",
+          .usage = "search (--id ID | --asf SKELETON.asf --amc CLIP.amc) [-k N] [options]",
+          .summary =
+              "Finds the stored clips whose symbol histograms are nearest to a stored clip's "
+              "(--id) or to an example clip's (--asf/--amc, not stored). Prints rank, id, "
+              "name, label and distance, closest first.",
+          .declare = [](CLI::App& app) -> CommandRunner {
+            auto flags = std::make_shared<SearchFlags>();
+            AddInteger(app, "--id", &flags->id, 1, INT64_MAX, "ID",
+                       "use the stored clip ID as the query")
+                ->default_str("");
+            AddText(app, "--asf", &flags->asf, "FILE", "skeleton of the example clip");
+            AddText(app, "--amc", &flags->amc, "FILE", "example clip");
+            AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the example clip");
+            AddInteger(app, "-k,--top-k", &flags->top_k, 1, 1000, "N", "number of hits");
+            AddChoice(app, "--metric", &flags->metric, kMetricNames, "NAME", "histogram distance");
+            AddChoice(app, "--rerank", &flags->rerank, kRerankNames, "NAME",
+                      "re-ranking of the histogram candidates");
+            AddInteger(app, "--rerank-candidates,--candidates", &flags->rerank_candidates, 0,
+                       100000, "N", "histogram candidates to re-rank")
+                ->default_str("the server's");
+            AddFilterFlags(app, &flags->filter, "only hits");
+            AddSwitch(app, "--include-self", &flags->include_self,
+                      "with --id: let the query clip itself be a hit");
+            AddText(app, "--svg", &flags->svg, "FILE",
+                    "also draw the query's histogram beside each hit's");
+            return [flags](CommandContext& context) { return RunSearch(context, *flags); };
+          }};
 }
 
 }  // namespace motionq::cli

@@ -94,20 +94,22 @@ struct Outcome {
   std::string label;
 };
 
-int RunUploadDir(CommandContext& context, const ParsedArgs& args) {
-  if (args.positionals().size() != 1) {
-    return UsageError(context, absl::StrCat("expected one folder, got ", args.positionals().size(),
-                                            " arguments"));
-  }
-  const absl::StatusOr<double> fps = args.GetDouble("fps", 120, 1, 10000);
-  if (!fps.ok()) return UsageError(context, fps.status().message());
-  absl::StatusOr<std::vector<v1::Tag>> tags = ParseTags(args);
+struct UploadDirFlags {
+  std::string folder;
+  std::string labels;
+  std::string asf;
+  double fps = 120;
+  std::vector<std::string> tags;
+};
+
+int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
+  absl::StatusOr<std::vector<v1::Tag>> tags = ParseTags(flags.tags);
   if (!tags.ok()) return UsageError(context, tags.status().message());
-  const fs::path folder = args.positionals()[0];
+  const fs::path folder = flags.folder;
 
   std::map<std::string, LabelEntry> labels;
-  if (args.Has("labels")) {
-    absl::StatusOr<std::map<std::string, LabelEntry>> read = ReadLabels(args.Get("labels"));
+  if (!flags.labels.empty()) {
+    absl::StatusOr<std::map<std::string, LabelEntry>> read = ReadLabels(flags.labels);
     if (!read.ok()) return ReportError(context, "upload-dir", read.status());
     labels = *std::move(read);
   }
@@ -134,8 +136,8 @@ int RunUploadDir(CommandContext& context, const ParsedArgs& args) {
     outcome.file = file.path.filename().string();
     const auto label_it = labels.find(outcome.file);
     std::string skeleton_path;
-    if (args.Has("asf")) {
-      skeleton_path = args.Get("asf");
+    if (!flags.asf.empty()) {
+      skeleton_path = flags.asf;
     } else if (label_it != labels.end() && !label_it->second.skeleton.empty()) {
       skeleton_path = (folder / label_it->second.skeleton).string();
     } else {
@@ -150,7 +152,7 @@ int RunUploadDir(CommandContext& context, const ParsedArgs& args) {
       v1::ClipMetadata metadata;
       metadata.set_name(outcome.file);
       metadata.set_asf_text(*asf);
-      metadata.set_fps(*fps);
+      metadata.set_fps(flags.fps);
       if (label_it != labels.end()) outcome.label = label_it->second.label;
       metadata.set_label(outcome.label);
       metadata.set_subject(SubjectOf(file.path));
@@ -267,13 +269,17 @@ Command UploadDirCommand() {
           "NN_TT.amc is --asf if given, else the SKELETON column of --labels, else NN.asf in "
           "DIR; the subject is NN. A file that fails is reported and skipped; the exit code is "
           "1 if any failed. Shows a progress bar on a terminal and one line per file otherwise.",
-      .flags = {{"labels", '\0', "FILE.tsv",
-                 "labels: lines CLIP<TAB>LABEL[<TAB>SKELETON], '#' starts a comment"},
-                {"asf", '\0', "FILE", "skeleton for every clip"},
-                {"fps", '\0', "FPS", "frame rate of the AMC files (default 120)"},
-                {"tag", '\0', "KEY=VALUE", "annotate every clip", /*repeated=*/true}},
       .default_deadline = absl::Seconds(120),
-      .run = RunUploadDir};
+      .declare = [](CLI::App& app) -> CommandRunner {
+        auto flags = std::make_shared<UploadDirFlags>();
+        AddPositional(app, "DIR", &flags->folder, "the folder")->required();
+        AddText(app, "--labels", &flags->labels, "FILE.tsv",
+                "labels: lines CLIP<TAB>LABEL[<TAB>SKELETON], '#' starts a comment");
+        AddText(app, "--asf", &flags->asf, "FILE", "skeleton for every clip");
+        AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the AMC files");
+        AddTexts(app, "--tag", &flags->tags, "KEY=VALUE", "annotate every clip");
+        return [flags](CommandContext& context) { return RunUploadDir(context, *flags); };
+      }};
 }
 
 }  // namespace motionq::cli

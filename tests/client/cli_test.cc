@@ -181,7 +181,14 @@ TEST_F(CliTest, SearchReRanksWhenAsked) {
   EXPECT_EQ(Member(json, "hits").list_value().values_size(), 3);
   const Value plain = RunJson({"search", "--id", "3", "-k", "3"});
   EXPECT_EQ(Member(plain, "rerank").string_value(), "dtw-features");
-  EXPECT_EQ(Member(plain, "metric").string_value(), "chi2");
+  EXPECT_EQ(Member(plain, "metric").string_value(), "chi-square");
+}
+
+TEST_F(CliTest, OldSpellingsOfTheMetricAndTheCandidateCountAreAccepted) {
+  const Value json =
+      RunJson({"search", "--id", "3", "-k", "3", "--metric", "chi2", "--candidates", "4"});
+  EXPECT_EQ(Member(json, "metric").string_value(), "chi-square");
+  EXPECT_EQ(Member(json, "hits").list_value().values_size(), 3);
 }
 
 TEST_F(CliTest, SearchByExampleFindsTheStoredCopyFirstAtDistanceZero) {

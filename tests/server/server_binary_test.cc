@@ -84,7 +84,7 @@ TEST(ServerBinaryTest, BadFlagsExitWithUsage) {
   const int status = pclose(out);
   EXPECT_EQ(WEXITSTATUS(status), 2);
   EXPECT_NE(text.find("--max-upload-bytes"), std::string::npos) << text;
-  EXPECT_NE(text.find("usage"), std::string::npos) << text;
+  EXPECT_NE(text.find("Usage: motionq-server"), std::string::npos) << text;
 }
 
 }  // namespace

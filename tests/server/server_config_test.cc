@@ -54,7 +54,31 @@ TEST(ServerConfigTest, BadValuesNameTheirSource) {
   EXPECT_FALSE(Parse({"--db"}).ok());
   EXPECT_FALSE(Parse({"--log-level", "loud"}).ok());
   EXPECT_FALSE(Parse({"stray"}).ok());
+  EXPECT_FALSE(Parse({"--max-concurrent-uploads", "10001"}).ok());
+  EXPECT_FALSE(Parse({"--listen="}).ok());
+  // An empty variable counts as unset.
+  EXPECT_EQ(Parse({}, {{"MOTIONQ_DB", ""}})->server.engine.db_path, "./motionq.db");
   EXPECT_TRUE(Parse({"--help"})->show_help);
+}
+
+TEST(ServerConfigTest, InsecureStandsAloneOrTakesAValueAndFallsBackOnItsVariable) {
+  EXPECT_TRUE(Parse({"--insecure"})->server.security.insecure);
+  EXPECT_FALSE(Parse({"--insecure=off"})->server.security.insecure);
+  EXPECT_TRUE(Parse({}, {{"MOTIONQ_INSECURE", "on"}})->server.security.insecure);
+  EXPECT_FALSE(Parse({}, {{"MOTIONQ_INSECURE", "off"}})->server.security.insecure);
+  EXPECT_FALSE(Parse({}, {{"MOTIONQ_INSECURE", "perhaps"}}).ok());
+}
+
+TEST(ServerConfigTest, HelpNamesEveryFlagWithItsVariable) {
+  const std::string help = ServerHelp();
+  for (const char* flag :
+       {"--listen", "--db", "--log-level", "--max-upload-bytes", "--codebook", "--retain-raw",
+        "--shutdown-grace-seconds", "--max-concurrent-uploads", "--tls-cert", "--tls-key",
+        "--tls-client-ca", "--tokens-file", "--insecure"}) {
+    EXPECT_NE(help.find(flag), std::string::npos) << flag;
+  }
+  EXPECT_NE(help.find("MOTIONQ_SHUTDOWN_GRACE_SECONDS"), std::string::npos) << help;
+  EXPECT_NE(help.find("default: 127.0.0.1:50051"), std::string::npos) << help;
 }
 
 }  // namespace

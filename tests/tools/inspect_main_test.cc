@@ -82,7 +82,7 @@ TEST(InspectMainTest, BadInputExitsOneWithTheReadersMessage) {
 TEST(InspectMainTest, HelpPrintsUsageAndSucceeds) {
   Result result = RunInspect("--help");
   EXPECT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_THAT(result.output, HasSubstr("usage: motionq-inspect"));
+  EXPECT_THAT(result.output, HasSubstr("Usage: motionq-inspect"));
 }
 
 TEST(InspectMainTest, BadArgumentsPrintUsageAndExitTwo) {
@@ -92,7 +92,7 @@ TEST(InspectMainTest, BadArgumentsPrintUsageAndExitTwo) {
         std::string("--asf a.asf --verbose")}) {
     Result result = RunInspect(arguments);
     EXPECT_EQ(result.exit_code, 2) << arguments << "\n" << result.output;
-    EXPECT_THAT(result.output, HasSubstr("usage: motionq-inspect")) << arguments;
+    EXPECT_THAT(result.output, HasSubstr("Usage: motionq-inspect")) << arguments;
   }
 }
 
