@@ -17,7 +17,7 @@
 
 #include "core/amc_reader.h"
 #include "core/asf_reader.h"
-#include "core/internal/file_reader.h"
+#include "util/file.h"
 
 namespace motionq {
 namespace {
@@ -66,7 +66,7 @@ Corpus LoadCorpus() {
       if (!skeleton.ok()) Die(skeleton.status().ToString());
       it = corpus.skeletons.emplace(asf, *std::move(skeleton)).first;
     }
-    absl::StatusOr<std::string> text = internal::ReadFileBounded(amc.string(), 1u << 30);
+    absl::StatusOr<std::string> text = ReadFile(amc.string(), 1u << 30);
     if (!text.ok()) Die(text.status().ToString());
     Clip clip{amc.string(), *std::move(text), &it->second};
     absl::StatusOr<Motion> motion = ParseAmc(clip.text, *clip.skeleton);

@@ -23,13 +23,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +38,7 @@
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
 #include "util/command_line.h"
+#include "util/file.h"
 
 namespace {
 
@@ -112,15 +111,6 @@ bool ParseFlags(int argc, char** argv, Flags* flags) {
   return true;
 }
 
-bool ReadFile(const std::string& path, std::string* bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream text;
-  text << in.rdbuf();
-  *bytes = text.str();
-  return true;
-}
-
 struct Clip {
   std::string name;  // file name, for messages
   std::string amc;
@@ -179,13 +169,13 @@ class LoadRun {
         query_(motionq::v1::QueryService::NewStub(channel_)) {}
 
   bool Setup(std::string* error) {
-    std::string asf;
-    if (!ReadFile(flags_.asf, &asf)) {
-      *error = "cannot read " + flags_.asf;
+    absl::StatusOr<std::string> asf = motionq::ReadFile(flags_.asf);
+    if (!asf.ok()) {
+      *error = std::string(asf.status().message());
       return false;
     }
     motionq::v1::RegisterSkeletonRequest request;
-    request.set_asf_text(asf);
+    request.set_asf_text(*asf);
     motionq::v1::RegisterSkeletonResponse response;
     grpc::ClientContext context;
     Prepare(&context);
@@ -404,12 +394,12 @@ int main(int argc, char** argv) {
   if (!ParseFlags(argc, argv, &flags)) return 2;
   std::vector<Clip> clips;
   for (const std::string& path : flags.amc) {
-    Clip clip{path.substr(path.find_last_of('/') + 1), ""};
-    if (!ReadFile(path, &clip.amc)) {
-      std::fprintf(stderr, "motionq-load: cannot read %s\n", path.c_str());
+    absl::StatusOr<std::string> amc = motionq::ReadFile(path);
+    if (!amc.ok()) {
+      std::fprintf(stderr, "motionq-load: %s\n", std::string(amc.status().message()).c_str());
       return 2;
     }
-    clips.push_back(std::move(clip));
+    clips.push_back({path.substr(path.find_last_of('/') + 1), *std::move(amc)});
   }
 
   motionq::client::ChannelOptions channel_options;

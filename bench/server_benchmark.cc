@@ -58,6 +58,7 @@
 #include "server/server.h"
 #include "server/server_config.h"
 #include "util/command_line.h"
+#include "util/file.h"
 
 namespace motionq::server {
 namespace {
@@ -91,15 +92,14 @@ Flags ParseFlags(int argc, char** argv) {
   return flags;
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    std::fprintf(stderr, "cannot read %s\n", path.c_str());
+// The file's contents; exits 1 (after saying why) when it cannot be read.
+std::string ReadFileOrExit(const std::string& path) {
+  absl::StatusOr<std::string> contents = ReadFile(path);
+  if (!contents.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(contents.status().message()).c_str());
     std::exit(1);
   }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  return *std::move(contents);
 }
 
 void Check(const absl::Status& status, const char* what) {
@@ -289,7 +289,7 @@ int Run(const Flags& flags) {
   options.engine.retain_raw_amc = flags.retain_raw;
   auto server = MotionqServer::Start(options);
   Check(server.status(), "Start");
-  const std::string asf = ReadFile(data + "/07.asf");
+  const std::string asf = ReadFileOrExit(data + "/07.asf");
   Populate((*server)->engine(), flags.clips, asf);
 
   auto channel = grpc::CreateChannel((*server)->address(), grpc::InsecureChannelCredentials());
@@ -378,7 +378,7 @@ int Run(const Flags& flags) {
   }
 
   // Upload: server time from the server's log line for each call.
-  const std::string big = LoopedClip(ReadFile(data + "/07_01.amc"), 10000);
+  const std::string big = LoopedClip(ReadFileOrExit(data + "/07_01.amc"), 10000);
   spdlog::set_level(spdlog::level::info);
   std::vector<double> server_ms;
   std::vector<double> client_ms;

@@ -1,26 +1,21 @@
 #include "client/channel_credentials.h"
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "util/file.h"
 
 namespace motionq::client {
 namespace {
 
-absl::StatusOr<std::string> ReadFile(const std::string& path, const char* flag) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    const std::string message = absl::StrCat(flag, " ", path, ": ", std::strerror(error));
-    return error == ENOENT ? absl::NotFoundError(message) : absl::PermissionDeniedError(message);
+// The file named by `flag`, with the flag in the error message.
+absl::StatusOr<std::string> ReadFlagFile(const std::string& path, const char* flag) {
+  absl::StatusOr<std::string> contents = ReadFile(path);
+  if (!contents.ok()) {
+    return absl::Status(contents.status().code(),
+                        absl::StrCat(flag, " ", contents.status().message()));
   }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  return contents;
 }
 
 // Adds "authorization: Bearer TOKEN" to the initial metadata of every call.
@@ -68,13 +63,13 @@ absl::StatusOr<ChannelSecurity> MakeChannelSecurity(const ChannelSecurityOptions
     security.credentials = grpc::InsecureChannelCredentials();
   } else {
     grpc::SslCredentialsOptions tls;
-    auto ca = ReadFile(options.ca_file, "--ca-file");
+    auto ca = ReadFlagFile(options.ca_file, "--ca-file");
     if (!ca.ok()) return ca.status();
     tls.pem_root_certs = *std::move(ca);
     if (!options.cert_file.empty()) {
-      auto cert = ReadFile(options.cert_file, "--cert");
+      auto cert = ReadFlagFile(options.cert_file, "--cert");
       if (!cert.ok()) return cert.status();
-      auto key = ReadFile(options.key_file, "--key");
+      auto key = ReadFlagFile(options.key_file, "--key");
       if (!key.ok()) return key.status();
       tls.pem_cert_chain = *std::move(cert);
       tls.pem_private_key = *std::move(key);

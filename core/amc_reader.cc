@@ -4,9 +4,9 @@
 #include <cstring>
 #include <utility>
 
-#include "core/internal/file_reader.h"
 #include "core/internal/text_scanner.h"
-#include "core/status.h"
+#include "util/file.h"
+#include "util/status.h"
 
 namespace motionq {
 namespace {
@@ -304,8 +304,8 @@ absl::StatusOr<Motion> ReadAmcFile(const std::string& path, const Skeleton& skel
     options.source_name = path;
   }
   AmcReader reader(skeleton, std::move(options));
-  MOTIONQ_RETURN_IF_ERROR(internal::ForEachFileChunk(
-      path, [&reader](std::string_view chunk) { return reader.Feed(chunk); }));
+  MOTIONQ_RETURN_IF_ERROR(
+      ForEachFileChunk(path, [&reader](std::string_view chunk) { return reader.Feed(chunk); }));
   return reader.Finish();
 }
 

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "core/internal/file_reader.h"
 #include "core/internal/text_scanner.h"
-#include "core/status.h"
+#include "util/file.h"
+#include "util/status.h"
 
 namespace motionq {
 namespace {
@@ -597,7 +597,7 @@ absl::StatusOr<Skeleton> ReadAsfFile(const std::string& path, AsfReaderOptions o
   if (options.source_name.empty() || options.source_name == AsfReaderOptions().source_name) {
     options.source_name = path;
   }
-  MOTIONQ_ASSIGN_OR_RETURN(std::string text, internal::ReadFileBounded(path, options.max_bytes));
+  MOTIONQ_ASSIGN_OR_RETURN(std::string text, ReadFile(path, options.max_bytes));
   return ParseAsf(text, options);
 }
 

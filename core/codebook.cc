@@ -12,7 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/internal/semantic_cube.h"
 #include "core/kmeans.h"
-#include "core/status.h"
+#include "util/status.h"
 
 namespace motionq {
 namespace {

@@ -2,11 +2,10 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
+#include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "util/file.h"
 
 namespace motionq {
 
@@ -25,17 +24,11 @@ std::string CodebookToBytes(const Codebook& codebook) {
 }
 
 absl::StatusOr<Codebook> ReadCodebookFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    const std::string message =
-        absl::StrCat(path, ": cannot open codebook: ", std::strerror(error));
-    return error == ENOENT ? absl::NotFoundError(message) : absl::PermissionDeniedError(message);
+  absl::StatusOr<std::string> bytes = ReadFile(path);
+  if (!bytes.ok()) {
+    return absl::Status(bytes.status().code(), absl::StrCat("codebook ", bytes.status().message()));
   }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
-  absl::StatusOr<Codebook> codebook = CodebookFromBytes(bytes.str());
+  absl::StatusOr<Codebook> codebook = CodebookFromBytes(*bytes);
   if (!codebook.ok()) {
     return absl::Status(codebook.status().code(),
                         absl::StrCat(path, ": ", codebook.status().message()));
@@ -44,25 +37,16 @@ absl::StatusOr<Codebook> ReadCodebookFile(const std::string& path) {
 }
 
 absl::Status WriteCodebookFile(const std::string& path, const Codebook& codebook) {
+  // Written beside and renamed over, so that a reader never sees half a codebook.
   const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      return absl::PermissionDeniedError(
-          absl::StrCat(temporary, ": cannot create: ", std::strerror(errno)));
-    }
-    out << CodebookToBytes(codebook);
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      return absl::DataLossError(absl::StrCat(temporary, ": write failed"));
-    }
+  if (absl::Status written = WriteFile(temporary, CodebookToBytes(codebook)); !written.ok()) {
+    std::remove(temporary.c_str());
+    return written;
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const int error = errno;
     std::remove(temporary.c_str());
-    return absl::PermissionDeniedError(
-        absl::StrCat(path, ": cannot replace: ", std::strerror(error)));
+    return absl::ErrnoToStatus(error, absl::StrCat(path, ": cannot replace"));
   }
   return absl::OkStatus();
 }

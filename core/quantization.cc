@@ -1,7 +1,7 @@
 #include "core/quantization.h"
 
-#include "core/status.h"
 #include "core/window_features.h"
+#include "util/status.h"
 
 namespace motionq {
 

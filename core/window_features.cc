@@ -12,7 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/internal/double4.h"
 #include "core/internal/largest_eigenvalue.h"
-#include "core/status.h"
+#include "util/status.h"
 
 namespace motionq {
 namespace {

@@ -10,8 +10,8 @@
 #include "absl/strings/str_cat.h"
 #include "core/asf_reader.h"
 #include "core/codebook_file.h"
-#include "core/status.h"
 #include "core/window_features.h"
+#include "util/status.h"
 
 namespace motionq::engine {
 namespace {

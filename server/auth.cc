@@ -4,17 +4,13 @@
 #include <openssl/sha.h>
 #include <sys/stat.h>
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-
 #include "absl/strings/ascii.h"
 #include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "util/file.h"
 
 namespace motionq::server {
 namespace {
@@ -108,16 +104,11 @@ std::optional<Role> TokenTable::RoleOf(std::string_view token) const {
 
 absl::StatusOr<TokenTable> ReadTokensFile(const std::string& path,
                                           std::string* permission_warning) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    const int error = errno;
-    const std::string message =
-        absl::StrCat(path, ": cannot open tokens file: ", std::strerror(error));
-    return error == ENOENT ? absl::NotFoundError(message) : absl::PermissionDeniedError(message);
+  absl::StatusOr<std::string> text = ReadFile(path);
+  if (!text.ok()) {
+    return absl::Status(text.status().code(),
+                        absl::StrCat("tokens file ", text.status().message()));
   }
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) return absl::DataLossError(absl::StrCat(path, ": cannot read tokens file"));
 
   if (permission_warning != nullptr) {
     permission_warning->clear();
@@ -128,7 +119,7 @@ absl::StatusOr<TokenTable> ReadTokensFile(const std::string& path,
           info.st_mode & 07777);
     }
   }
-  return TokenTable::Parse(text.str(), path);
+  return TokenTable::Parse(*text, path);
 }
 
 grpc::Status Authorize(const grpc::ServerContextBase& context, const TokenTable& tokens,

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "core/status.h"
+#include "util/status.h"
 
 namespace motionq::server {
 namespace {

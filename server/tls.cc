@@ -4,34 +4,25 @@
 #include <grpc/grpc_security_constants.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "util/file.h"
 
 namespace motionq::server {
 namespace {
 
 absl::StatusOr<std::string> ReadPem(const std::string& path, absl::string_view flag,
                                     absl::string_view expected_label) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    const int error = errno;
-    const std::string message =
-        absl::StrCat(flag, " ", path, ": cannot open: ", std::strerror(error));
-    return error == ENOENT ? absl::NotFoundError(message) : absl::PermissionDeniedError(message);
+  absl::StatusOr<std::string> pem = ReadFile(path);
+  if (!pem.ok()) {
+    return absl::Status(pem.status().code(), absl::StrCat(flag, " ", pem.status().message()));
   }
-  std::ostringstream text;
-  text << file.rdbuf();
-  std::string pem = text.str();
   // "-----BEGIN CERTIFICATE-----", "-----BEGIN PRIVATE KEY-----", "-----BEGIN EC PRIVATE KEY-----"
-  if (!absl::StrContains(pem, "-----BEGIN ") || !absl::StrContains(pem, expected_label)) {
+  if (!absl::StrContains(*pem, "-----BEGIN ") || !absl::StrContains(*pem, expected_label)) {
     return absl::InvalidArgumentError(
         absl::StrCat(flag, " ", path, ": not a PEM file holding a ", expected_label));
   }

@@ -8,12 +8,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
-#include "core/status.h"
 #include "storage/internal/codec.h"
 #include "storage/internal/compression.h"
 #include "storage/internal/content_hash.h"
 #include "storage/internal/schema.h"
 #include "storage/internal/sqlite.h"
+#include "util/status.h"
 
 namespace motionq::storage {
 namespace {

@@ -5,8 +5,8 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "core/status.h"
 #include "storage/internal/content_hash.h"
+#include "util/status.h"
 
 namespace motionq::storage {
 

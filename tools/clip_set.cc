@@ -1,14 +1,13 @@
 #include "tools/clip_set.h"
 
-#include <atomic>
 #include <map>
-#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "core/amc_reader.h"
 #include "core/asf_reader.h"
 #include "core/body_parts.h"
-#include "core/status.h"
+#include "util/parallel.h"
+#include "util/status.h"
 
 namespace motionq::tools {
 
@@ -33,35 +32,28 @@ absl::StatusOr<std::vector<LoadedClip>> LoadClips(const std::string& folder,
 
   std::vector<LoadedClip> loaded(clips.size());
   std::vector<absl::Status> errors(clips.size());
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t i = next++; i < clips.size(); i = next++) {
-      const LoadedSkeleton& skeleton = skeletons.at(clips[i].skeleton);
-      const std::string path = absl::StrCat(folder, "/", clips[i].clip);
-      AmcReaderOptions reader_options;
-      reader_options.fps = options.fps;
-      absl::StatusOr<Motion> motion = ReadAmcFile(path, skeleton.skeleton, reader_options);
-      if (!motion.ok()) {
-        errors[i] = motion.status();
-        continue;
-      }
-      absl::StatusOr<FeatureMatrix> features =
-          ExtractFeatures(*motion, skeleton.parts, options.features);
-      if (!features.ok()) {
-        errors[i] = absl::Status(features.status().code(),
-                                 absl::StrCat(path, ": ", features.status().message()));
-        continue;
-      }
-      loaded[i].listing = clips[i];
-      loaded[i].features = *std::move(features);
-      loaded[i].frame_count = motion->frame_count();
-      if (options.keep_motion) loaded[i].motion = *std::move(motion);
+  ParallelFor(clips.size(), options.threads, [&](std::size_t i) {
+    const LoadedSkeleton& skeleton = skeletons.at(clips[i].skeleton);
+    const std::string path = absl::StrCat(folder, "/", clips[i].clip);
+    AmcReaderOptions reader_options;
+    reader_options.fps = options.fps;
+    absl::StatusOr<Motion> motion = ReadAmcFile(path, skeleton.skeleton, reader_options);
+    if (!motion.ok()) {
+      errors[i] = motion.status();
+      return;
     }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < std::max(1, options.threads); ++t) threads.emplace_back(work);
-  work();
-  for (std::thread& thread : threads) thread.join();
+    absl::StatusOr<FeatureMatrix> features =
+        ExtractFeatures(*motion, skeleton.parts, options.features);
+    if (!features.ok()) {
+      errors[i] = absl::Status(features.status().code(),
+                               absl::StrCat(path, ": ", features.status().message()));
+      return;
+    }
+    loaded[i].listing = clips[i];
+    loaded[i].features = *std::move(features);
+    loaded[i].frame_count = motion->frame_count();
+    if (options.keep_motion) loaded[i].motion = *std::move(motion);
+  });
   for (const absl::Status& error : errors) MOTIONQ_RETURN_IF_ERROR(error);
   return loaded;
 }

@@ -5,7 +5,6 @@
 //   motionq-eval --labels dev.tsv --data cmu/ [--json out.json] [--seeds 1,2,3,4,5] ...
 //
 // Defaults are the best configuration measured on dev.tsv; see --help for every option.
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -13,20 +12,20 @@
 #include <map>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
-#include "core/status.h"
 #include "tools/classification_report.h"
 #include "tools/clip_list.h"
 #include "tools/clip_set.h"
 #include "tools/eval_methods.h"
 #include "tools/training_flags.h"
 #include "util/command_line.h"
+#include "util/parallel.h"
+#include "util/status.h"
 
 namespace motionq::tools {
 namespace {
@@ -126,18 +125,9 @@ absl::Status Run(const EvalFlags& flags) {
   {
     EvalSettings per_seed = settings;
     if (seeds.size() > 1) per_seed.threads = 1;
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-      for (size_t s = next++; s < seeds.size(); s = next++) {
-        predictions[s] =
-            LeaveOneOutPredictions(clips, truth, train, train_truth, per_seed, seeds[s]);
-      }
-    };
-    std::vector<std::thread> pool;
-    const int workers = std::min<int>(settings.threads, static_cast<int>(seeds.size()));
-    for (int t = 1; t < workers; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& thread : pool) thread.join();
+    ParallelFor(seeds.size(), settings.threads, [&](std::size_t s) {
+      predictions[s] = LeaveOneOutPredictions(clips, truth, train, train_truth, per_seed, seeds[s]);
+    });
   }
   std::vector<ClassificationReport> runs;
   for (size_t s = 0; s < seeds.size(); ++s) {

@@ -1,36 +1,22 @@
 #include "tools/eval_methods.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <random>
-#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "core/kmeans.h"
 #include "core/knn.h"
 #include "core/quantization.h"
-#include "core/status.h"
+#include "util/parallel.h"
+#include "util/status.h"
 
 namespace motionq::tools {
 namespace {
 
 constexpr int kClusters = kSymbolCount;
-
-// Runs body(i) for i in [0, count) over `threads` threads.
-template <typename Body>
-void ParallelFor(size_t count, int threads, const Body& body) {
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t i = next++; i < count; i = next++) body(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& thread : pool) thread.join();
-}
 
 std::vector<int> NearestByHistogram(const std::vector<Histogram>& histograms,
                                     const std::vector<int>& truth, HistogramMetric metric) {

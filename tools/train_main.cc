@@ -16,11 +16,11 @@
 #include "absl/strings/str_format.h"
 #include "core/codebook.h"
 #include "core/codebook_file.h"
-#include "core/status.h"
 #include "tools/clip_list.h"
 #include "tools/clip_set.h"
 #include "tools/training_flags.h"
 #include "util/command_line.h"
+#include "util/status.h"
 
 namespace motionq::tools {
 namespace {

@@ -8,3 +8,8 @@ motionq_library(command_line
   SRCS command_line.cc
   DEPS motionq::option_names CLI11::CLI11 absl::status absl::statusor absl::strings
        absl::str_format)
+
+# Files, parallel-for and the status macros (util/file.h, util/parallel.h, util/status.h).
+motionq_library(util
+  SRCS file.cc parallel.cc
+  DEPS absl::status absl::statusor absl::strings Threads::Threads)

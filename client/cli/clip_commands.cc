@@ -13,6 +13,7 @@
 #include "client/cli/proto_text.h"
 #include "client/json_writer.h"
 #include "client/table_printer.h"
+#include "util/file.h"
 
 namespace motionq::cli {
 namespace {
@@ -42,7 +43,7 @@ int RunUpload(CommandContext& context, const UploadFlags& flags) {
   if (!tags.ok()) return UsageError(context, tags.status().message());
 
   const std::string& amc_path = flags.amc;
-  absl::StatusOr<std::string> asf_text = ReadTextFile(flags.asf);
+  absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
   if (!asf_text.ok()) return ReportError(context, "upload", asf_text.status());
   v1::ClipMetadata metadata;
   metadata.set_name(flags.name.empty() ? std::filesystem::path(amc_path).filename().string()

@@ -65,10 +65,6 @@ void AddFilterFlags(CLI::App& app, FilterFlags* flags, absl::string_view whose);
 absl::StatusOr<std::vector<v1::Tag>> ParseTags(const std::vector<std::string>& texts);
 // The filter flags as a filter.
 absl::StatusOr<v1::ClipFilter> ParseFilter(const FilterFlags& flags);
-// Reads a whole (small) text file such as an ASF skeleton; errno-based status with the path.
-absl::StatusOr<std::string> ReadTextFile(const std::string& path);
-// Writes `text` to `path` (replacing it); errno-based status with the path.
-absl::Status WriteTextFile(const std::string& path, absl::string_view text);
 
 // The commands, grouped by file.
 Command UploadCommand();

@@ -1,11 +1,7 @@
 #include "client/cli/motionq_cli.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstdio>
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -113,24 +109,6 @@ absl::StatusOr<v1::ClipFilter> ParseFilter(const FilterFlags& flags) {
   if (!tags.ok()) return tags.status();
   for (v1::Tag& tag : *tags) *filter.add_tags() = std::move(tag);
   return filter;
-}
-
-absl::StatusOr<std::string> ReadTextFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return absl::ErrnoToStatus(errno, absl::StrCat("cannot open ", path));
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) return absl::ErrnoToStatus(errno, absl::StrCat("cannot read ", path));
-  return text.str();
-}
-
-absl::Status WriteTextFile(const std::string& path, absl::string_view text) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) return absl::ErrnoToStatus(errno, absl::StrCat("cannot write ", path));
-  file.write(text.data(), static_cast<std::streamsize>(text.size()));
-  file.close();
-  if (!file) return absl::ErrnoToStatus(errno, absl::StrCat("cannot write ", path));
-  return absl::OkStatus();
 }
 
 int RunMotionq(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,

@@ -7,6 +7,7 @@
 #include "client/cli/proto_text.h"
 #include "client/json_writer.h"
 #include "client/svg_plot.h"
+#include "util/file.h"
 
 namespace motionq::cli {
 namespace {
@@ -40,7 +41,7 @@ int RunPlot(CommandContext& context, const PlotFlags& flags) {
     plot.stride_seconds = stats->active_codebook().features().stride_seconds();
   }
   const std::string& out_path = flags.out;
-  const absl::Status written = WriteTextFile(out_path, client::RenderClipSvg(plot));
+  const absl::Status written = WriteFile(out_path, client::RenderClipSvg(plot));
   if (!written.ok()) return ReportError(context, absl::StrCat("plot ", id), written);
   if (context.json) {
     client::JsonWriter json;

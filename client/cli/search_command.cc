@@ -11,6 +11,7 @@
 #include "client/json_writer.h"
 #include "client/svg_plot.h"
 #include "client/table_printer.h"
+#include "util/file.h"
 #include "util/option_names.h"
 
 namespace motionq::cli {
@@ -76,7 +77,7 @@ absl::Status WriteSvg(const v1::SearchResponse& response, const std::string& que
                                      hit.label().empty() ? "-" : hit.label(), hit.distance()),
          .bins = HistogramBinsOf(hit.histogram())});
   }
-  return WriteTextFile(path, client::RenderSearchSvg(query, hits));
+  return WriteFile(path, client::RenderSearchSvg(query, hits));
 }
 
 struct SearchFlags {
@@ -124,7 +125,7 @@ int RunSearch(CommandContext& context, const SearchFlags& flags) {
   } else {
     const std::string& amc_path = flags.amc;
     query_name = std::filesystem::path(amc_path).filename().string();
-    absl::StatusOr<std::string> asf_text = ReadTextFile(flags.asf);
+    absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
     if (!asf_text.ok()) return ReportError(context, "search", asf_text.status());
     v1::ExampleMetadata metadata;
     metadata.set_asf_text(*std::move(asf_text));

@@ -15,6 +15,7 @@
 #include "client/cli/exit_code.h"
 #include "client/json_writer.h"
 #include "client/progress_bar.h"
+#include "util/file.h"
 
 namespace motionq::cli {
 namespace {
@@ -28,7 +29,7 @@ struct LabelEntry {
 
 // Lines "CLIP<TAB>LABEL[<TAB>SKELETON]"; blank lines and lines starting with '#' are skipped.
 absl::StatusOr<std::map<std::string, LabelEntry>> ReadLabels(const std::string& path) {
-  absl::StatusOr<std::string> text = ReadTextFile(path);
+  absl::StatusOr<std::string> text = ReadFile(path);
   if (!text.ok()) return text.status();
   std::map<std::string, LabelEntry> labels;
   int line_number = 0;
@@ -122,7 +123,7 @@ int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
   std::map<std::string, absl::StatusOr<std::string>> skeletons;
   auto skeleton_text = [&](const std::string& path) -> const absl::StatusOr<std::string>& {
     auto it = skeletons.find(path);
-    if (it == skeletons.end()) it = skeletons.emplace(path, ReadTextFile(path)).first;
+    if (it == skeletons.end()) it = skeletons.emplace(path, ReadFile(path)).first;
     return it->second;
   };
 

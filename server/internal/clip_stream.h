@@ -17,8 +17,8 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
-#include "core/status.h"
 #include "engine/motion_engine.h"
+#include "util/status.h"
 
 namespace motionq::server::internal {
 

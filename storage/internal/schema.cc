@@ -4,7 +4,7 @@
 #include <string_view>
 
 #include "absl/strings/str_cat.h"
-#include "core/status.h"
+#include "util/status.h"
 
 namespace motionq::storage::internal {
 namespace {

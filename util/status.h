@@ -2,8 +2,8 @@
 //
 // motionq reports errors as absl::Status values (their codes match gRPC's one to one) and
 // returns values as absl::StatusOr<T>. No exception crosses a library boundary.
-#ifndef MOTIONQ_CORE_STATUS_H_
-#define MOTIONQ_CORE_STATUS_H_
+#ifndef MOTIONQ_UTIL_STATUS_H_
+#define MOTIONQ_UTIL_STATUS_H_
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -31,4 +31,4 @@
   }                                                          \
   lhs = std::move(statusor).value()
 
-#endif  // MOTIONQ_CORE_STATUS_H_
+#endif  // MOTIONQ_UTIL_STATUS_H_

@@ -1,4 +1,4 @@
-#include "core/internal/file_reader.h"
+#include "util/file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -6,9 +6,9 @@
 #include <cerrno>
 #include <vector>
 
-#include "core/internal/text_scanner.h"
+#include "absl/strings/str_cat.h"
 
-namespace motionq::internal {
+namespace motionq {
 namespace {
 
 // Owns a POSIX file descriptor.
@@ -21,13 +21,19 @@ class FileDescriptor {
     if (fd_ >= 0) ::close(fd_);
   }
   int get() const { return fd_; }
+  // Closes now, so that the caller sees the error (a write may fail only at close).
+  int Close() {
+    const int result = ::close(fd_);
+    fd_ = -1;
+    return result;
+  }
 
  private:
   int fd_;
 };
 
-absl::Status IoError(int error_number, const std::string& path, std::string_view what) {
-  return absl::ErrnoToStatus(error_number, StrCat(path, ": cannot ", what));
+absl::Status IoError(int error_number, const std::string& path, absl::string_view what) {
+  return absl::ErrnoToStatus(error_number, absl::StrCat(path, ": cannot ", what));
 }
 
 }  // namespace
@@ -49,12 +55,12 @@ absl::Status ForEachFileChunk(const std::string& path,
   }
 }
 
-absl::StatusOr<std::string> ReadFileBounded(const std::string& path, std::size_t max_bytes) {
+absl::StatusOr<std::string> ReadFile(const std::string& path, std::size_t max_bytes) {
   std::string contents;
   absl::Status status = ForEachFileChunk(path, [&](std::string_view chunk) {
     if (chunk.size() > max_bytes - contents.size()) {
       return absl::ResourceExhaustedError(
-          StrCat(path, ": file is larger than the limit of ", max_bytes, " bytes"));
+          absl::StrCat(path, ": file is larger than the limit of ", max_bytes, " bytes"));
     }
     contents.append(chunk);
     return absl::OkStatus();
@@ -63,4 +69,19 @@ absl::StatusOr<std::string> ReadFileBounded(const std::string& path, std::size_t
   return contents;
 }
 
-}  // namespace motionq::internal
+absl::Status WriteFile(const std::string& path, absl::string_view contents) {
+  FileDescriptor file(::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666));
+  if (file.get() < 0) return IoError(errno, path, "open for writing");
+  while (!contents.empty()) {
+    const ssize_t wrote = ::write(file.get(), contents.data(), contents.size());
+    if (wrote < 0) {
+      if (errno == EINTR) continue;
+      return IoError(errno, path, "write");
+    }
+    contents.remove_prefix(static_cast<std::size_t>(wrote));
+  }
+  if (file.Close() != 0) return IoError(errno, path, "write");
+  return absl::OkStatus();
+}
+
+}  // namespace motionq
