@@ -32,7 +32,9 @@ bool StartsLikeInteger(char c) { return (c >= '0' && c <= '9') || c == '-' || c 
 }  // namespace
 
 AmcReader::AmcReader(const Skeleton& skeleton, AmcReaderOptions options)
-    : skeleton_(&skeleton), options_(std::move(options)) {
+    : skeleton_(&skeleton),
+      options_(std::move(options)),
+      lines_(options_.source_name, options_.max_bytes, options_.max_line_length) {
   motion_.angle_unit = skeleton.units.angle;
   if (!(std::isfinite(options_.fps) && options_.fps > 0)) {
     status_ = absl::InvalidArgumentError(internal::StrCat(
@@ -58,16 +60,16 @@ AmcReader::AmcReader(const Skeleton& skeleton, AmcReaderOptions options)
 }
 
 absl::Status AmcReader::Error(std::string_view message) const {
-  if (line_ == 0)
+  const int line = lines_.line_number();
+  if (line == 0)
     return absl::InvalidArgumentError(internal::StrCat(options_.source_name, ": ", message));
   return absl::InvalidArgumentError(
-      internal::StrCat(options_.source_name, ":", line_, ": ", message));
+      internal::StrCat(options_.source_name, ":", line, ": ", message));
 }
 
 absl::Status AmcReader::Fail(absl::Status status) {
   status_ = status;
-  pending_.clear();
-  pending_.shrink_to_fit();
+  lines_.Clear();
   motion_ = Motion();
   return status;
 }
@@ -75,43 +77,9 @@ absl::Status AmcReader::Fail(absl::Status status) {
 absl::Status AmcReader::Feed(std::string_view chunk) {
   if (!status_.ok()) return status_;
   if (finished_) return absl::FailedPreconditionError("AmcReader::Feed after Finish");
-  if (chunk.size() > options_.max_bytes - bytes_fed_) {
-    return Fail(absl::ResourceExhaustedError(internal::StrCat(options_.source_name, ":", line_ + 1,
-                                                              ": input exceeds the limit of ",
-                                                              options_.max_bytes, " bytes")));
-  }
-  bytes_fed_ += chunk.size();
-  // A line may end with CR before its LF; allow for it in the length check of partial lines.
-  const std::size_t max_partial = options_.max_line_length + 1;
-  auto line_too_long = [&] {
-    return Fail(absl::ResourceExhaustedError(internal::StrCat(options_.source_name, ":", line_ + 1,
-                                                              ": line longer than the limit of ",
-                                                              options_.max_line_length, " bytes")));
-  };
-  const char* pos = chunk.data();
-  const char* const end = chunk.data() + chunk.size();
-  if (!pending_.empty()) {
-    const char* newline = static_cast<const char*>(std::memchr(pos, '\n', end - pos));
-    const char* stop = newline == nullptr ? end : newline;
-    if (pending_.size() + (stop - pos) > max_partial) return line_too_long();
-    pending_.append(pos, stop);
-    if (newline == nullptr) return absl::OkStatus();
-    pos = newline + 1;
-    absl::Status status = ProcessLine(pending_);
-    pending_.clear();
-    if (!status.ok()) return Fail(std::move(status));
-  }
-  while (pos != end) {
-    const char* newline = static_cast<const char*>(std::memchr(pos, '\n', end - pos));
-    if (newline == nullptr) break;
-    absl::Status status = ProcessLine(std::string_view(pos, newline - pos));
-    if (!status.ok()) return Fail(std::move(status));
-    pos = newline + 1;
-  }
-  if (pos != end) {
-    if (static_cast<std::size_t>(end - pos) > max_partial) return line_too_long();
-    pending_.assign(pos, end);
-  }
+  absl::Status status =
+      lines_.Feed(chunk, [this](std::string_view line) { return ProcessLine(line); });
+  if (!status.ok()) return Fail(std::move(status));
   return absl::OkStatus();
 }
 
@@ -119,10 +87,10 @@ absl::StatusOr<Motion> AmcReader::Finish() {
   if (!status_.ok()) return status_;
   if (finished_) return absl::FailedPreconditionError("AmcReader::Finish called twice");
   finished_ = true;
-  if (!pending_.empty()) {
-    absl::Status status = ProcessLine(pending_);
-    pending_.clear();
-    if (!status.ok()) return Fail(std::move(status));
+  if (absl::Status status =
+          lines_.Finish([this](std::string_view line) { return ProcessLine(line); });
+      !status.ok()) {
+    return Fail(std::move(status));
   }
   if (frames_ == 0) return Fail(Error("no frames: expected a frame number line such as '1'"));
   if (absl::Status status = CheckFrameComplete(/*at_end=*/true); !status.ok()) {
@@ -132,14 +100,7 @@ absl::StatusOr<Motion> AmcReader::Finish() {
   return std::move(motion_);
 }
 
-absl::Status AmcReader::ProcessLine(std::string_view raw) {
-  ++line_;
-  std::string_view line = internal::StripCarriageReturn(raw);
-  if (line.size() > options_.max_line_length) {
-    return absl::ResourceExhaustedError(internal::StrCat(options_.source_name, ":", line_,
-                                                         ": line longer than the limit of ",
-                                                         options_.max_line_length, " bytes"));
-  }
+absl::Status AmcReader::ProcessLine(std::string_view line) {
   absl::Status status;
   std::size_t first = 0;
   while (first < line.size() && (line[first] == ' ' || line[first] == '\t')) ++first;
@@ -208,12 +169,12 @@ absl::Status AmcReader::StartFrame(std::string_view token, std::string_view line
         frames_ == 0 ? " (frames are numbered from 1)" : " (frame numbers must increase by 1)"));
   }
   if (frames_ >= options_.max_frames) {
-    return absl::ResourceExhaustedError(internal::StrCat(options_.source_name, ":", line_,
-                                                         ": more than the limit of ",
-                                                         options_.max_frames, " frames"));
+    return absl::ResourceExhaustedError(
+        internal::StrCat(options_.source_name, ":", lines_.line_number(),
+                         ": more than the limit of ", options_.max_frames, " frames"));
   }
   ++frames_;
-  frame_line_ = line_;
+  frame_line_ = lines_.line_number();
   segments_in_frame_ = 0;
   previous_segment_ = -1;
   std::vector<double>& values = motion_.values;

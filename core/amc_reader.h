@@ -23,6 +23,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/internal/line_splitter.h"
 #include "core/motion.h"
 #include "core/skeleton.h"
 
@@ -70,9 +71,7 @@ class AmcReader {
   absl::Status status_;
   bool finished_ = false;
 
-  std::string pending_;  // an incomplete line carried over from the previous chunk
-  std::size_t bytes_fed_ = 0;
-  int line_ = 0;
+  internal::LineSplitter lines_;
 
   bool fully_specified_ = false;
   bool angle_declared_ = false;

@@ -24,4 +24,5 @@ endfunction()
 
 motionq_fuzzer(asf_reader_fuzzer)
 motionq_fuzzer(amc_reader_fuzzer)
+motionq_fuzzer(bvh_reader_fuzzer)
 motionq_fuzzer(codebook_file_fuzzer)

@@ -5,9 +5,9 @@
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 60)] [TARGET...]
 # Environment: JOBS (default 2), BUILD_DIR (default build-fuzz).
 #
-# Seeds come from tests/data (AMC clips shortened to their first 3 frames, so each execution is
-# fast) and from data/default_codebook.pb; they are regenerated on every run. The growing corpus
-# stays in BUILD_DIR/corpus/. A crash leaves its input in BUILD_DIR/artifacts/TARGET/ and makes
+# Seeds come from tests/data (AMC and BVH clips shortened to their first 3 frames, so each
+# execution is fast) and from data/default_codebook.pb; they are regenerated on every run. The
+# growing corpus stays in BUILD_DIR/corpus/. A crash leaves its input in BUILD_DIR/artifacts/TARGET/ and makes
 # this script fail: turn it into a regression test under tests/ (see tests/data/regressions/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(asf_reader_fuzzer amc_reader_fuzzer codebook_file_fuzzer)
+[ ${#targets[@]} -gt 0 ] || targets=(asf_reader_fuzzer amc_reader_fuzzer bvh_reader_fuzzer codebook_file_fuzzer)
 build_dir="${BUILD_DIR:-build-fuzz}"
 jobs="${JOBS:-2}"
 
@@ -27,7 +27,7 @@ cmake --build "$build_dir" -j"$jobs" --target "${targets[@]}"
 # --- seeds -----------------------------------------------------------------------------------
 seeds="$build_dir/seeds"
 rm -rf "$seeds"
-mkdir -p "$seeds"/{asf_reader_fuzzer,amc_reader_fuzzer,codebook_file_fuzzer}
+mkdir -p "$seeds"/{asf_reader_fuzzer,amc_reader_fuzzer,bvh_reader_fuzzer,codebook_file_fuzzer}
 cp tests/data/*.asf "$seeds/asf_reader_fuzzer/"
 # AMC inputs start with 4 bytes choosing chunk sizes (see fuzz/amc_reader_fuzzer.cc): all zero
 # means one chunk; otherwise small and uneven sizes, so lines and CRLF pairs split.
@@ -39,6 +39,17 @@ for amc in tests/data/*.amc; do
     printf "$chunking" >"$out"
     # Header and frames 1-3: stop at the line holding only "4".
     sed -n '/^4\r\{0,1\}$/q;p' "$amc" >>"$out"
+    i=$((i + 1))
+  done
+done
+# BVH inputs start with the same 4 chunking bytes; the files are cut to their first 3 frames.
+for bvh in tests/data/bvh/*.bvh; do
+  i=0
+  for chunking in "${chunkings[@]}"; do
+    out="$seeds/bvh_reader_fuzzer/$(basename "$bvh" .bvh)-$i"
+    printf "$chunking" >"$out"
+    awk '/^Frames:/ { print "Frames: 3"; next } { print } /^Frame Time/ { data = 1; next }
+         data && ++rows == 3 { exit }' "$bvh" >>"$out"
     i=$((i + 1))
   done
 done
