@@ -57,6 +57,23 @@ struct SegmentRotation {
   std::array<int, 3> translation_column{-1, -1, -1};
 };
 
+// Every joint at rest in every frame of `motion`: no rotation, the rest offsets as translations
+// and the root at `root_position`.
+RigMotion RestMotion(const Rig& rig, const Motion& motion, const Eigen::Vector3d& root_position) {
+  RigMotion out;
+  out.fps = motion.fps;
+  out.frame_count = motion.frame_count();
+  out.joint_count = rig.joint_count();
+  const std::size_t cells = static_cast<std::size_t>(out.frame_count) * out.joint_count;
+  out.local_rotation.assign(cells, Eigen::Quaterniond::Identity());
+  out.local_translation.resize(cells);
+  for (std::size_t cell = 0; cell < cells; ++cell) {
+    const RigJoint& joint = rig.joints[cell % out.joint_count];
+    out.local_translation[cell] = joint.parent < 0 ? root_position : joint.offset;
+  }
+  return out;
+}
+
 }  // namespace
 
 Eigen::Quaterniond EulerRotation(const std::string& order, const Eigen::Vector3d& angles) {
@@ -185,25 +202,18 @@ absl::StatusOr<RigMotion> PoseOf(const Skeleton& skeleton, const Rig& rig, const
       }
     }
   }
-  RigMotion out;
-  out.fps = motion.fps;
-  out.frame_count = motion.frame_count();
-  out.joint_count = rig.joint_count();
-  const std::size_t cells = static_cast<std::size_t>(out.frame_count) * out.joint_count;
-  out.local_rotation.assign(cells, Eigen::Quaterniond::Identity());
-  out.local_translation.resize(cells);
-  const Eigen::Vector3d root_position = ToVector(skeleton.root_position);
+  RigMotion out = RestMotion(rig, motion, ToVector(skeleton.root_position));
   for (int f = 0; f < out.frame_count; ++f) {
     const double* row = motion.values.data() + static_cast<std::size_t>(f) * motion.channel_count;
     for (int j = 0; j < out.joint_count; ++j) {
-      const std::size_t cell = static_cast<std::size_t>(f) * out.joint_count + j;
       const RigJoint& joint = rig.joints[j];
-      out.local_translation[cell] = joint.parent < 0 ? root_position : joint.offset;
       if (joint.end) continue;
+      const std::size_t cell = static_cast<std::size_t>(f) * out.joint_count + j;
       const SegmentRotation& r = rotation[j];
       for (int a = 0; a < 3; ++a) {
-        if (r.translation_column[a] >= 0)
+        if (r.translation_column[a] >= 0) {
           out.local_translation[cell][a] = row[r.translation_column[a]];
+        }
       }
       if (!joint.rotates) continue;
       Eigen::Vector3d angles = Eigen::Vector3d::Zero();
@@ -225,31 +235,20 @@ absl::StatusOr<RigMotion> PoseOf(const BvhSkeleton& skeleton, const Rig& rig,
                                                    skeleton.channel_count()));
   }
   const double radians = RadiansPer(motion.angle_unit);
-  RigMotion out;
-  out.fps = motion.fps;
-  out.frame_count = motion.frame_count();
-  out.joint_count = rig.joint_count();
-  const std::size_t cells = static_cast<std::size_t>(out.frame_count) * out.joint_count;
-  out.local_rotation.assign(cells, Eigen::Quaterniond::Identity());
-  out.local_translation.resize(cells);
+  RigMotion out = RestMotion(rig, motion, rig.joints[0].offset);
   for (int f = 0; f < out.frame_count; ++f) {
     const double* row = motion.values.data() + static_cast<std::size_t>(f) * motion.channel_count;
     for (int j = 0; j < out.joint_count; ++j) {
       const std::size_t cell = static_cast<std::size_t>(f) * out.joint_count + j;
-      const BvhJoint& joint = skeleton.joints[j];
-      Eigen::Vector3d translation = rig.joints[j].offset;
-      Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
       const double* value = row + skeleton.channel_offset[j];
-      for (BvhChannel channel : joint.channels) {
+      for (BvhChannel channel : skeleton.joints[j].channels) {
         if (IsRotation(channel)) {
-          rotation = rotation * AxisRotation(AxisOf(channel), *value * radians);
+          out.local_rotation[cell] *= AxisRotation(AxisOf(channel), *value * radians);
         } else {
-          translation[AxisOf(channel)] = *value;
+          out.local_translation[cell][AxisOf(channel)] = *value;
         }
         ++value;
       }
-      out.local_rotation[cell] = rotation;
-      out.local_translation[cell] = translation;
     }
   }
   return out;

@@ -13,10 +13,11 @@
 
 #include "absl/status/statusor.h"
 #include "core/bvh_reader.h"
+#include "fuzz/chunked_input.h"
 
 namespace {
 
-constexpr std::size_t kChunkBytes = 4;
+using motionq::fuzz::kChunkBytes;
 
 void Check(bool condition, const char* what) {
   if (!condition) {
@@ -27,18 +28,7 @@ void Check(bool condition, const char* what) {
 
 absl::StatusOr<motionq::BvhClip> ParseChunked(std::string_view text, const std::uint8_t* sizes) {
   motionq::BvhReader reader;
-  bool all_zero = true;
-  for (std::size_t i = 0; i < kChunkBytes; ++i) all_zero = all_zero && sizes[i] == 0;
-  std::size_t offset = 0;
-  for (std::size_t i = 0; offset < text.size(); i = (i + 1) % kChunkBytes) {
-    const std::size_t size = all_zero ? text.size() : sizes[i];
-    const std::string_view chunk = text.substr(offset, size);
-    offset += chunk.size();
-    // Errors are sticky: keep feeding, as a client streaming an upload would, and let Finish
-    // report the first one.
-    reader.Feed(chunk).IgnoreError();
-  }
-  return reader.Finish();
+  return motionq::fuzz::FeedInChunksAndFinish(reader, text, sizes);
 }
 
 void CheckConsistent(const motionq::BvhClip& clip) {

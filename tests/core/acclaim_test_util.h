@@ -1,5 +1,5 @@
-// Helpers shared by the ASF/AMC reader and writer tests: test data paths, file contents, an
-// independent frame count, and a matcher for "<source>:<line>: ..." errors.
+// Helpers shared by the ASF/AMC/BVH reader and writer tests: test data paths, file contents, an
+// independent frame count, and checks of "<source>:<line>: ..." errors.
 #ifndef MOTIONQ_TESTS_CORE_ACCLAIM_TEST_UTIL_H_
 #define MOTIONQ_TESTS_CORE_ACCLAIM_TEST_UTIL_H_
 
@@ -177,6 +177,25 @@ inline void ExpectErrorAt(const absl::Status& status, absl::StatusCode code,
   EXPECT_EQ(message.rfind(prefix, 0), 0u) << "expected prefix '" << prefix << "' in: " << message;
   EXPECT_NE(message.find(fragment), std::string::npos)
       << "expected '" << fragment << "' in: " << message;
+}
+
+// Feeds `text` to a fresh streaming `reader` (AmcReader, BvhReader) in `piece`-byte chunks up to
+// the first error, then finishes it: Finish, and that first error if Feed reported one, must
+// equal `whole` (the status of parsing the text at once), and the error must stick.
+template <typename Reader>
+void ExpectSameErrorWhenChunked(Reader reader, std::string_view text, std::size_t piece,
+                                const absl::Status& whole) {
+  absl::Status first_error;
+  for (std::size_t pos = 0; pos < text.size() && first_error.ok(); pos += piece) {
+    first_error = reader.Feed(text.substr(pos, piece));
+  }
+  const absl::Status finished = reader.Finish().status();
+  EXPECT_FALSE(finished.ok());
+  EXPECT_EQ(finished, whole);
+  if (!first_error.ok()) {
+    EXPECT_EQ(first_error, whole);
+    EXPECT_EQ(reader.Feed("1\n"), whole);
+  }
 }
 
 }  // namespace motionq::testing

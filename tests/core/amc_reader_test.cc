@@ -16,6 +16,7 @@ namespace {
 
 using ::motionq::testing::CountBareIntegerLines;
 using ::motionq::testing::ExpectErrorAt;
+using ::motionq::testing::ExpectSameErrorWhenChunked;
 using ::motionq::testing::kTinyAsf;
 using ::motionq::testing::LineOf;
 using ::motionq::testing::Mutate;
@@ -208,18 +209,7 @@ TEST_P(AmcRejectionTest, NamesTheLineWholeAndChunked) {
                 rejection.fragment);
 
   // Fed in 7-byte pieces: the same error, and it sticks.
-  AmcReader reader(TinySkeleton(), Options());
-  absl::Status first_error;
-  for (std::size_t pos = 0; pos < text.size() && first_error.ok(); pos += 7) {
-    first_error = reader.Feed(std::string_view(text).substr(pos, 7));
-  }
-  absl::StatusOr<Motion> finished = reader.Finish();
-  ASSERT_FALSE(finished.ok());
-  EXPECT_EQ(finished.status(), motion.status());
-  if (!first_error.ok()) {
-    EXPECT_EQ(first_error, motion.status());
-    EXPECT_EQ(reader.Feed("1\n"), motion.status());
-  }
+  ExpectSameErrorWhenChunked(AmcReader(TinySkeleton(), Options()), text, 7, motion.status());
 }
 
 INSTANTIATE_TEST_SUITE_P(

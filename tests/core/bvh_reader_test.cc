@@ -16,6 +16,7 @@ namespace motionq {
 namespace {
 
 using ::motionq::testing::ExpectErrorAt;
+using ::motionq::testing::ExpectSameErrorWhenChunked;
 using ::motionq::testing::LineOf;
 using ::motionq::testing::Mutate;
 using ::motionq::testing::ReadFileOrDie;
@@ -282,18 +283,7 @@ TEST_P(BvhRejectionTest, NamesTheLineWholeAndChunked) {
                 rejection.fragment);
 
   // Fed in 5-byte pieces: the same error, and it sticks.
-  BvhReader reader(Options());
-  absl::Status first_error;
-  for (std::size_t pos = 0; pos < text.size() && first_error.ok(); pos += 5) {
-    first_error = reader.Feed(std::string_view(text).substr(pos, 5));
-  }
-  absl::StatusOr<BvhClip> finished = reader.Finish();
-  ASSERT_FALSE(finished.ok());
-  EXPECT_EQ(finished.status(), clip.status());
-  if (!first_error.ok()) {
-    EXPECT_EQ(first_error, clip.status());
-    EXPECT_EQ(reader.Feed("1\n"), clip.status());
-  }
+  ExpectSameErrorWhenChunked(BvhReader(Options()), text, 5, clip.status());
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -499,25 +489,12 @@ TEST(BvhReaderTest, JointAndChannelCapsAreResourceExhausted) {
                 LineOf(kTinyBvh, "CHANNELS 1 Xrotation"), "more than the limit of 9 channels");
 }
 
-TEST(BvhReaderTest, LineCapIsResourceExhaustedEvenAcrossChunks) {
+// Chunked input against the caps is core/internal/line_splitter's, tested there.
+TEST(BvhReaderTest, LineCapIsResourceExhausted) {
   BvhReaderOptions options = Options();
   options.max_line_length = 24;
   ExpectErrorAt(Parse(kTinyBvh, options).status(), absl::StatusCode::kResourceExhausted, kSource,
                 LineOf(kTinyBvh, "\tCHANNELS 6"), "line longer than the limit of 24 bytes");
-
-  // A 1 MB line arriving in small chunks fails once it passes the cap, not at its end.
-  BvhReader reader(Options());
-  ASSERT_TRUE(reader.Feed(std::string_view(kTinyBvh).substr(0, 30)).ok());
-  const std::string piece(1000, '1');
-  absl::Status status;
-  int chunks = 0;
-  while (status.ok() && chunks < 1000) {
-    status = reader.Feed(piece);
-    ++chunks;
-  }
-  ExpectErrorAt(status, absl::StatusCode::kResourceExhausted, kSource, 4,
-                "line longer than the limit of 65536 bytes");
-  EXPECT_EQ(chunks, 66);
 }
 
 TEST(BvhReaderTest, ByteCapIsResourceExhausted) {

@@ -33,6 +33,18 @@ int JointNamed(const Rig& rig, const std::string& name) {
   return 0;
 }
 
+// Joint positions of `motion` on `skeleton` (ASF or BVH), empty after a reported failure.
+template <typename SkeletonType>
+std::vector<Eigen::Vector3d> Positions(const SkeletonType& skeleton, const Motion& motion) {
+  absl::StatusOr<Rig> rig = RigOf(skeleton);
+  EXPECT_TRUE(rig.ok()) << rig.status();
+  if (!rig.ok()) return {};
+  absl::StatusOr<RigMotion> pose = PoseOf(skeleton, *rig, motion);
+  EXPECT_TRUE(pose.ok()) << pose.status();
+  if (!pose.ok()) return {};
+  return JointPositions(*rig, *pose);
+}
+
 TEST(KinematicsTest, EulerRotationAppliesTheFirstAxisFirst) {
   const Eigen::Vector3d angles(0.3, -0.7, 1.1);
   const Eigen::Quaterniond xyz = EulerRotation("XYZ", angles);
@@ -54,12 +66,9 @@ TEST(KinematicsTest, EulerRotationAppliesTheFirstAxisFirst) {
 TEST(KinematicsTest, BvhChainByHand) {
   absl::StatusOr<BvhClip> clip = ReadBvhFile(TestDataPath("bvh/sinusoidal.bvh"));
   ASSERT_TRUE(clip.ok()) << clip.status();
-  absl::StatusOr<Rig> rig = RigOf(clip->skeleton);
-  ASSERT_TRUE(rig.ok()) << rig.status();
-  absl::StatusOr<RigMotion> pose = PoseOf(clip->skeleton, *rig, clip->motion);
-  ASSERT_TRUE(pose.ok()) << pose.status();
-  const std::vector<Eigen::Vector3d> p = JointPositions(*rig, *pose);
-  const int joints = rig->joint_count();
+  const std::vector<Eigen::Vector3d> p = Positions(clip->skeleton, clip->motion);
+  ASSERT_EQ(p.size(), 4u * 120);
+  const int joints = 4;
   EXPECT_EQ(clip->motion.frames()(30, 9), -60.0);
   for (int frame : {0, 30, 45, 90}) {
     const double angle = clip->motion.frames()(frame, 9) * kDegree;
@@ -98,11 +107,8 @@ Frame Time: 0.01
 90 90 0 7 90
 )");
   ASSERT_TRUE(clip.ok()) << clip.status();
-  absl::StatusOr<Rig> rig = RigOf(clip->skeleton);
-  ASSERT_TRUE(rig.ok()) << rig.status();
-  absl::StatusOr<RigMotion> pose = PoseOf(clip->skeleton, *rig, clip->motion);
-  ASSERT_TRUE(pose.ok()) << pose.status();
-  const std::vector<Eigen::Vector3d> p = JointPositions(*rig, *pose);
+  const std::vector<Eigen::Vector3d> p = Positions(clip->skeleton, clip->motion);
+  ASSERT_EQ(p.size(), 3u);
   // Root: R = Ry(90) * Rz(90); it has no position channels, so it stays at its offset.
   const Eigen::Quaterniond root(Eigen::AngleAxisd(90 * kDegree, Eigen::Vector3d::UnitY()) *
                                 Eigen::AngleAxisd(90 * kDegree, Eigen::Vector3d::UnitZ()));
@@ -130,9 +136,8 @@ TEST(KinematicsTest, AsfBoneRotatesAboutItsOwnAxes) {
   motion.channel_count = 10;
   // root at (1, 2, 3) turned 30 degrees about Y; lfemur rx 40; ltibia rx 50.
   motion.values = {1, 2, 3, 0, 30, 0, 40, 0, 0, 50};
-  absl::StatusOr<RigMotion> pose = PoseOf(*skeleton, *rig, motion);
-  ASSERT_TRUE(pose.ok()) << pose.status();
-  const std::vector<Eigen::Vector3d> p = JointPositions(*rig, *pose);
+  const std::vector<Eigen::Vector3d> p = Positions(*skeleton, motion);
+  ASSERT_EQ(p.size(), 5u);
 
   const Eigen::Quaterniond root(Eigen::AngleAxisd(30 * kDegree, Eigen::Vector3d::UnitY()));
   const Eigen::Quaterniond axis(Eigen::AngleAxisd(20 * kDegree, Eigen::Vector3d::UnitZ()));
