@@ -1,13 +1,21 @@
 #include "storage/motion_store.h"
 
+#include <fcntl.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <set>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
+#include "storage/database_snapshot.h"
 #include "storage/internal/codec.h"
 #include "storage/internal/compression.h"
 #include "storage/internal/content_hash.h"
@@ -188,6 +196,7 @@ class MotionStore::Impl {
       : path_(std::move(path)), options_(options), writer_(std::move(writer)) {}
 
   const StoreOptions& options() const { return options_; }
+  const std::string& path() const { return path_; }
 
   // Runs `fn(Connection&)` on the writer connection, one caller at a time.
   template <typename Fn>
@@ -503,11 +512,11 @@ absl::StatusOr<Quantization> MotionStore::GetQuantization(std::int64_t clip_id,
   });
 }
 
-absl::StatusOr<std::string> MotionStore::GetRawAmc(std::int64_t clip_id) {
-  return impl_->Read([&](Connection& db) -> absl::StatusOr<std::string> {
+absl::StatusOr<RawAmcReader> MotionStore::OpenRawAmc(std::int64_t clip_id) {
+  return impl_->Read([&](Connection& db) -> absl::StatusOr<RawAmcReader> {
     MOTIONQ_ASSIGN_OR_RETURN(
         ScopedStatement select,
-        db.Prepare("SELECT clips.has_raw_amc, raw.size, raw.compressed, raw.codec FROM clips "
+        db.Prepare("SELECT clips.content_hash, raw.size, raw.compressed, raw.codec FROM clips "
                    "LEFT JOIN clip_raw_amc AS raw ON raw.clip_id = clips.id WHERE clips.id = ?"));
     MOTIONQ_ASSIGN_OR_RETURN(bool found, select->BindInt64(1, clip_id).Step());
     if (!found) return ClipNotFound(clip_id);
@@ -517,9 +526,31 @@ absl::StatusOr<std::string> MotionStore::GetRawAmc(std::int64_t clip_id) {
     }
     MOTIONQ_ASSIGN_OR_RETURN(internal::RawCodec codec,
                              internal::ParseRawCodec(select->ColumnText(3)));
-    return internal::Decompress(codec, select->ColumnBlob(2),
-                                static_cast<std::size_t>(select->ColumnInt64(1)));
+    const std::int64_t size = select->ColumnInt64(1);
+    if (size < 0) {
+      return absl::DataLossError(absl::StrCat("clip ", clip_id, ": raw AMC size ", size));
+    }
+    MOTIONQ_ASSIGN_OR_RETURN(
+        internal::Decompressor decompressor,
+        internal::Decompressor::Create(codec, std::string(select->ColumnBlob(2)),
+                                       static_cast<std::size_t>(size)));
+    return RawAmcReader(std::make_unique<internal::Decompressor>(std::move(decompressor)), size,
+                        std::string(select->ColumnText(0)));
   });
+}
+
+absl::StatusOr<std::string> MotionStore::GetRawAmc(std::int64_t clip_id) {
+  MOTIONQ_ASSIGN_OR_RETURN(RawAmcReader reader, OpenRawAmc(clip_id));
+  std::string bytes(static_cast<std::size_t>(reader.size()), '\0');
+  std::size_t got = 0;
+  while (got < bytes.size()) {
+    MOTIONQ_ASSIGN_OR_RETURN(const std::size_t n,
+                             reader.Read(bytes.data() + got, bytes.size() - got));
+    if (n == 0) break;
+    got += n;
+  }
+  if (got != bytes.size()) return absl::InternalError("raw AMC reader stopped early");
+  return bytes;
 }
 
 absl::StatusOr<ClipPage> MotionStore::ListClips(const ClipFilter& filter, std::int64_t after_id,
@@ -782,35 +813,104 @@ absl::StatusOr<ActiveIndex> MotionStore::LoadActiveIndex() {
   });
 }
 
+namespace {
+
+// The figures of StoreStats, inside the caller's read transaction.
+absl::StatusOr<StoreStats> ReadStats(Connection& db) {
+  StoreStats stats;
+  MOTIONQ_ASSIGN_OR_RETURN(
+      ScopedStatement select,
+      db.Prepare("SELECT (SELECT count(*) FROM skeletons), count(*), "
+                 "coalesce(sum(frame_count), 0), coalesce(sum(window_count), 0), "
+                 "(SELECT count(*) FROM codebooks), "
+                 "coalesce((SELECT version FROM active_codebook), 0), "
+                 "(SELECT max(version) FROM motionq_schema) FROM clips"));
+  MOTIONQ_ASSIGN_OR_RETURN(bool has_row, select->Step());
+  if (!has_row) return absl::InternalError("stats query returned no row");
+  stats.skeleton_count = select->ColumnInt64(0);
+  stats.clip_count = select->ColumnInt64(1);
+  stats.frame_count = select->ColumnInt64(2);
+  stats.window_count = select->ColumnInt64(3);
+  stats.codebook_count = select->ColumnInt64(4);
+  stats.active_codebook_version = select->ColumnInt64(5);
+  stats.schema_version = static_cast<int>(select->ColumnInt64(6));
+  MOTIONQ_ASSIGN_OR_RETURN(std::int64_t page_count, db.QueryInt64("PRAGMA page_count"));
+  MOTIONQ_ASSIGN_OR_RETURN(std::int64_t page_size, db.QueryInt64("PRAGMA page_size"));
+  stats.file_size_bytes = page_count * page_size;
+  return stats;
+}
+
+// Removes a snapshot's temporary file (and a journal SQLite may have left) unless released.
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(std::string path) : path_(std::move(path)) {}
+  ~TemporaryFile() {
+    if (path_.empty()) return;
+    ::unlink(path_.c_str());
+    ::unlink((path_ + "-journal").c_str());
+  }
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// Pages per backup step (4 MiB at the default 4 KiB page): keep_going runs this often.
+constexpr int kSnapshotPagesPerStep = 1024;
+
+}  // namespace
+
 absl::StatusOr<StoreStats> MotionStore::GetStats() {
   return impl_->Read([&](Connection& db) -> absl::StatusOr<StoreStats> {
     MOTIONQ_ASSIGN_OR_RETURN(Transaction transaction,
                              Transaction::Begin(db, Transaction::Kind::kRead));
-    StoreStats stats;
-    {
-      MOTIONQ_ASSIGN_OR_RETURN(
-          ScopedStatement select,
-          db.Prepare("SELECT (SELECT count(*) FROM skeletons), count(*), "
-                     "coalesce(sum(frame_count), 0), coalesce(sum(window_count), 0), "
-                     "(SELECT count(*) FROM codebooks), "
-                     "coalesce((SELECT version FROM active_codebook), 0), "
-                     "(SELECT max(version) FROM motionq_schema) FROM clips"));
-      MOTIONQ_ASSIGN_OR_RETURN(bool has_row, select->Step());
-      if (!has_row) return absl::InternalError("stats query returned no row");
-      stats.skeleton_count = select->ColumnInt64(0);
-      stats.clip_count = select->ColumnInt64(1);
-      stats.frame_count = select->ColumnInt64(2);
-      stats.window_count = select->ColumnInt64(3);
-      stats.codebook_count = select->ColumnInt64(4);
-      stats.active_codebook_version = select->ColumnInt64(5);
-      stats.schema_version = static_cast<int>(select->ColumnInt64(6));
-    }
-    MOTIONQ_ASSIGN_OR_RETURN(std::int64_t page_count, db.QueryInt64("PRAGMA page_count"));
-    MOTIONQ_ASSIGN_OR_RETURN(std::int64_t page_size, db.QueryInt64("PRAGMA page_size"));
-    stats.file_size_bytes = page_count * page_size;
+    MOTIONQ_ASSIGN_OR_RETURN(StoreStats stats, ReadStats(db));
     MOTIONQ_RETURN_IF_ERROR(transaction.Commit());
     return stats;
   });
+}
+
+absl::StatusOr<std::unique_ptr<DatabaseSnapshot>> MotionStore::Snapshot(
+    const std::function<absl::Status()>& keep_going) {
+  std::string name = impl_->path() + ".snapshot-XXXXXX";
+  const int created = ::mkstemp(name.data());
+  if (created < 0) {
+    return absl::ErrnoToStatus(
+        errno, absl::StrCat("cannot create a snapshot file beside ", impl_->path()));
+  }
+  ::close(created);
+  TemporaryFile file(std::move(name));
+  MOTIONQ_ASSIGN_OR_RETURN(
+      StoreStats stats, impl_->Read([&](Connection& db) -> absl::StatusOr<StoreStats> {
+        MOTIONQ_ASSIGN_OR_RETURN(Transaction transaction,
+                                 Transaction::Begin(db, Transaction::Kind::kRead));
+        // The first read fixes the snapshot that the copy then reuses.
+        MOTIONQ_ASSIGN_OR_RETURN(StoreStats stats, ReadStats(db));
+        MOTIONQ_ASSIGN_OR_RETURN(std::unique_ptr<Connection> copy,
+                                 Connection::Open(file.path(), Connection::Mode::kReadWriteCreate,
+                                                  impl_->options().busy_timeout_ms));
+        // A scratch file: no journal and no fsync; the reader of the
+        // snapshot makes its own copy durable.
+        MOTIONQ_RETURN_IF_ERROR(
+            copy->Execute("PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF"));
+        MOTIONQ_RETURN_IF_ERROR(db.CopyTo(*copy, kSnapshotPagesPerStep, keep_going));
+        MOTIONQ_RETURN_IF_ERROR(transaction.Commit());
+        return stats;
+      }));
+  const int fd = ::open(file.path().c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    return absl::ErrnoToStatus(errno, absl::StrCat("cannot open the snapshot ", file.path()));
+  }
+  struct stat status;
+  if (::fstat(fd, &status) != 0) {
+    const int error = errno;
+    ::close(fd);
+    return absl::ErrnoToStatus(error, absl::StrCat("cannot stat the snapshot ", file.path()));
+  }
+  return std::make_unique<DatabaseSnapshot>(fd, static_cast<std::int64_t>(status.st_size),
+                                            std::move(stats));
 }
 
 absl::Status MotionStore::CheckIntegrity() {

@@ -46,6 +46,7 @@
 #include "absl/status/statusor.h"
 #include "core/symbol.h"
 #include "storage/raw_amc_encoder.h"
+#include "storage/raw_amc_reader.h"
 
 namespace motionq::storage {
 
@@ -165,6 +166,8 @@ struct StoreStats {
   int schema_version = 0;
 };
 
+class DatabaseSnapshot;
+
 class MotionStore {
  public:
   // Opens (creating if absent) the database at `path` and applies pending schema migrations.
@@ -202,6 +205,8 @@ class MotionStore {
   absl::StatusOr<Quantization> GetQuantization(std::int64_t clip_id, std::int64_t codebook_version);
   // The original AMC bytes; NOT_FOUND when the clip was stored with retention off.
   absl::StatusOr<std::string> GetRawAmc(std::int64_t clip_id);
+  // The same bytes a piece at a time (storage/raw_amc_reader.h); the same errors.
+  absl::StatusOr<RawAmcReader> OpenRawAmc(std::int64_t clip_id);
   // Clips with id > after_id matching `filter`, at most `limit` (1..1000) of them.
   absl::StatusOr<ClipPage> ListClips(const ClipFilter& filter, std::int64_t after_id, int limit);
   // Removes the clip, its tags, raw bytes, features and quantizations. NOT_FOUND if absent.
@@ -227,6 +232,14 @@ class MotionStore {
   absl::StatusOr<ActiveIndex> LoadActiveIndex();
 
   absl::StatusOr<StoreStats> GetStats();
+
+  // A consistent copy of the whole database, taken while reads and writes go on
+  // (storage/database_snapshot.h): a temporary file beside the database, unlinked once open.
+  // `keep_going` runs between steps of the copy; a non-OK status from it stops the copy, removes
+  // the file and is returned. RESOURCE_EXHAUSTED when the disk is full; the file is removed on
+  // every error.
+  absl::StatusOr<std::unique_ptr<DatabaseSnapshot>> Snapshot(
+      const std::function<absl::Status()>& keep_going);
 
   // Runs SQLite's full integrity check (reads the whole file: slow on a large database).
   // DATA_LOSS with SQLite's first findings when the file is damaged.

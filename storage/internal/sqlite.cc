@@ -210,6 +210,31 @@ absl::StatusOr<std::string> Connection::QueryText(std::string_view sql) {
   return std::string((*statement)->ColumnText(0));
 }
 
+absl::Status Connection::CopyTo(Connection& destination, int pages_per_step,
+                                const std::function<absl::Status()>& between_steps) {
+  sqlite3_backup* backup = sqlite3_backup_init(destination.db_, "main", db_, "main");
+  if (backup == nullptr) {
+    return destination.Error(sqlite3_extended_errcode(destination.db_), "starting a backup");
+  }
+  absl::Status status;
+  while (status.ok()) {
+    const int code = sqlite3_backup_step(backup, pages_per_step);
+    if (code == SQLITE_DONE) break;
+    // BUSY and LOCKED leave the backup intact: the next step retries.
+    if (code != SQLITE_OK && (code & 0xff) != SQLITE_BUSY && (code & 0xff) != SQLITE_LOCKED) {
+      status = SqliteError(code, absl::StrCat(path_, ": copying to ", destination.path_),
+                           sqlite3_errstr(code));
+      break;
+    }
+    status = between_steps();
+  }
+  const int finished = sqlite3_backup_finish(backup);
+  if (status.ok() && finished != SQLITE_OK) {
+    status = destination.Error(finished, absl::StrCat("finishing the copy of ", path_));
+  }
+  return status;
+}
+
 std::int64_t Connection::LastInsertRowId() const { return sqlite3_last_insert_rowid(db_); }
 
 int Connection::Changes() const { return sqlite3_changes(db_); }

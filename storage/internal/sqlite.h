@@ -8,6 +8,7 @@
 #define MOTIONQ_STORAGE_INTERNAL_SQLITE_H_
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -104,6 +105,14 @@ class Connection {
   // Single-value queries, e.g. PRAGMAs: the first column of the first row.
   absl::StatusOr<std::int64_t> QueryInt64(std::string_view sql);
   absl::StatusOr<std::string> QueryText(std::string_view sql);
+
+  // Copies this connection's main database into `destination`'s (replacing it) with SQLite's
+  // online backup API, `pages_per_step` pages at a time; `between_steps` runs after each step
+  // and a non-OK status from it stops the copy and is returned. Open a read transaction on this
+  // connection first to copy one snapshot: the copy then reuses it, so commits made by other
+  // connections meanwhile neither restart the copy nor appear in it.
+  absl::Status CopyTo(Connection& destination, int pages_per_step,
+                      const std::function<absl::Status()>& between_steps);
 
   std::int64_t LastInsertRowId() const;
   int Changes() const;

@@ -85,6 +85,19 @@ TEST(MotionStoreTest, WritesSurviveCloseAndReopen) {
   auto raw = store->GetRawAmc(clip_id);
   ASSERT_TRUE(raw.ok()) << raw.status();
   EXPECT_EQ(*raw, clip.amc);
+  auto reader = store->OpenRawAmc(clip_id);
+  ASSERT_TRUE(reader.ok()) << reader.status();
+  EXPECT_EQ(reader->size(), static_cast<std::int64_t>(clip.amc.size()));
+  EXPECT_EQ(reader->content_hash(), record->content_hash);
+  std::string pieces;
+  char piece[1000];
+  while (true) {
+    auto n = reader->Read(piece, sizeof(piece));
+    ASSERT_TRUE(n.ok()) << n.status();
+    if (*n == 0) break;
+    pieces.append(piece, *n);
+  }
+  EXPECT_EQ(pieces, clip.amc);
   auto quantization = store->GetQuantization(clip_id, version);
   ASSERT_TRUE(quantization.ok()) << quantization.status();
   EXPECT_EQ(quantization->runs, clip.quantization->runs);
@@ -158,6 +171,8 @@ TEST(MotionStoreTest, RetentionOffKeepsHashButNotBytes) {
   auto raw = store->GetRawAmc(id);
   EXPECT_EQ(raw.status().code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(raw.status().message(), HasSubstr("retention"));
+  EXPECT_THAT(store->OpenRawAmc(id).status().message(), HasSubstr("retention"));
+  EXPECT_EQ(store->OpenRawAmc(id + 1).status().code(), absl::StatusCode::kNotFound);
   EXPECT_EQ(testing::CountRows(dir.File("motion.db"), "clip_raw_amc"), 0);
   auto record = store->GetClip(id);
   ASSERT_TRUE(record.ok());

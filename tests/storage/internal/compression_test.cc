@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "storage/raw_amc_encoder.h"
 
@@ -74,6 +75,64 @@ TEST(CompressionTest, DamagedMisSizedOrPaddedDataIsDataLoss) {
   }
   EXPECT_EQ(Decompress(RawCodec::kZstd, zstd + "junk", text.size()).status().code(),
             absl::StatusCode::kDataLoss);
+}
+
+// Reads the whole output in pieces of `piece` bytes; the error of the first failing read.
+absl::StatusOr<std::string> ReadInPieces(RawCodec codec, const std::string& compressed,
+                                         std::size_t expected_size, std::size_t piece) {
+  auto decompressor = Decompressor::Create(codec, compressed, expected_size);
+  if (!decompressor.ok()) return decompressor.status();
+  std::string out;
+  std::string buffer(piece, '\0');
+  while (true) {
+    auto n = decompressor->Read(buffer.data(), buffer.size());
+    if (!n.ok()) return n.status();
+    if (*n == 0) break;
+    out.append(buffer.data(), *n);
+    if (out.size() > expected_size) return absl::InternalError("read past the recorded size");
+  }
+  return out;
+}
+
+TEST(CompressionTest, PiecesOfAnySizeGiveTheWholeOutput) {
+  const std::string text = AmcLikeText();
+  for (auto [codec, bytes] : {std::pair{RawCodec::kZstd, ZstdFrame(text)},
+                              std::pair{RawCodec::kZlib, ZlibStream(text)}}) {
+    for (std::size_t piece :
+         {std::size_t{1}, std::size_t{7}, std::size_t{4096}, text.size(), text.size() + 100}) {
+      SCOPED_TRACE(absl::StrCat(std::string(RawCodecName(codec)), ", pieces of ", piece));
+      auto restored = ReadInPieces(codec, bytes, text.size(), piece);
+      ASSERT_TRUE(restored.ok()) << restored.status();
+      EXPECT_EQ(*restored, text);
+    }
+  }
+}
+
+TEST(CompressionTest, PieceReadsFindDamageMisSizesAndPadding) {
+  const std::string text = AmcLikeText();
+  const std::string zstd = ZstdFrame(text);
+  for (auto [codec, bytes] :
+       {std::pair{RawCodec::kZstd, zstd}, std::pair{RawCodec::kZlib, ZlibStream(text)}}) {
+    SCOPED_TRACE(RawCodecName(codec));
+    for (std::size_t piece : {std::size_t{1}, std::size_t{1000}}) {
+      EXPECT_EQ(ReadInPieces(codec, bytes, text.size() - 1, piece).status().code(),
+                absl::StatusCode::kDataLoss);
+      EXPECT_EQ(ReadInPieces(codec, bytes, text.size() + 1, piece).status().code(),
+                absl::StatusCode::kDataLoss);
+      EXPECT_EQ(ReadInPieces(codec, bytes.substr(0, bytes.size() - 3), text.size(), piece)
+                    .status()
+                    .code(),
+                absl::StatusCode::kDataLoss);
+      EXPECT_EQ(ReadInPieces(codec, bytes + "junk", text.size(), piece).status().code(),
+                absl::StatusCode::kDataLoss);
+    }
+  }
+  // An error stays: the next read reports it again instead of carrying on.
+  auto decompressor = Decompressor::Create(RawCodec::kZstd, zstd, 10);
+  ASSERT_TRUE(decompressor.ok());
+  char out[64];
+  EXPECT_EQ(decompressor->Read(out, sizeof(out)).status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_EQ(decompressor->Read(out, sizeof(out)).status().code(), absl::StatusCode::kDataLoss);
 }
 
 TEST(CompressionTest, CodecNamesRoundTripAndUnknownOnesAreDataLoss) {
