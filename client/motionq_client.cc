@@ -12,6 +12,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "client/download_file.h"
 
 namespace motionq::client {
 namespace {
@@ -74,6 +75,47 @@ absl::Status StreamFile(grpc::ClientContext& context, Open open, const Request& 
   // After a failed Write the stream is broken and Finish reports the server's reason.
   if (stream_open) writer->WritesDone();
   return ToAbslStatus(writer->Finish());
+}
+
+// Reads a file-shaped server stream (a header, chunks, and for a backup a trailer) into a new
+// DownloadFile at `path` and commits it against the announced size and SHA-256.
+template <typename Response, typename Header>
+absl::Status ReceiveFile(grpc::ClientContext& context,
+                         grpc::ClientReaderInterface<Response>& reader, const std::string& path,
+                         Header* header) {
+  absl::StatusOr<DownloadFile> file = DownloadFile::Create(path);
+  if (!file.ok()) {
+    context.TryCancel();
+    reader.Finish().IgnoreError();
+    return file.status();
+  }
+  absl::Status problem;
+  bool have_header = false;
+  std::string sha256;
+  Response message;
+  while (problem.ok() && reader.Read(&message)) {
+    if (message.has_header() && !have_header) {
+      *header = message.header();
+      have_header = true;
+    } else if (message.payload_case() == Response::kChunk && have_header) {
+      problem = file->Append(message.chunk());
+    } else if constexpr (requires { message.trailer(); }) {
+      if (message.has_trailer() && have_header) {
+        sha256 = message.trailer().sha256();
+      } else {
+        problem = absl::InternalError("the server's stream is out of order");
+      }
+    } else {
+      problem = absl::InternalError("the server's stream is out of order");
+    }
+  }
+  if (!problem.ok()) context.TryCancel();
+  const absl::Status status = ToAbslStatus(reader.Finish());
+  if (!problem.ok()) return problem;
+  if (!status.ok()) return status;
+  if (!have_header) return absl::InternalError("the server sent no header");
+  if constexpr (requires { header->sha256(); }) sha256 = header->sha256();
+  return file->Commit(header->size_bytes(), sha256);
 }
 
 template <typename Response>
@@ -184,6 +226,38 @@ absl::StatusOr<v1::GetStatsResponse> Client::GetStats() {
     return ToAbslStatus(admin_->GetStats(&context, request, &response));
   });
   return ResponseOr(std::move(status), std::move(response));
+}
+
+absl::StatusOr<v1::ExportedClip> Client::ExportClip(int64_t clip_id, v1::ClipFormat format,
+                                                    const std::string& path) {
+  v1::ExportClipRequest request;
+  request.set_clip_id(clip_id);
+  request.set_format(format);
+  v1::ExportedClip header;
+  absl::Status status = CallWithRetries(options_, /*retryable=*/true, [&](auto& context) {
+    auto reader = ingest_->ExportClip(&context, request);
+    return ReceiveFile(context, *reader, path, &header);
+  });
+  return ResponseOr(std::move(status), std::move(header));
+}
+
+absl::StatusOr<v1::GetSkeletonResponse> Client::GetSkeleton(int64_t skeleton_id) {
+  v1::GetSkeletonRequest request;
+  request.set_skeleton_id(skeleton_id);
+  v1::GetSkeletonResponse response;
+  absl::Status status = CallWithRetries(options_, /*retryable=*/true, [&](auto& context) {
+    return ToAbslStatus(ingest_->GetSkeleton(&context, request, &response));
+  });
+  return ResponseOr(std::move(status), std::move(response));
+}
+
+absl::StatusOr<v1::BackupHeader> Client::Backup(const std::string& path) {
+  v1::BackupHeader header;
+  absl::Status status = CallWithRetries(options_, /*retryable=*/true, [&](auto& context) {
+    auto reader = admin_->Backup(&context, v1::BackupRequest());
+    return ReceiveFile(context, *reader, path, &header);
+  });
+  return ResponseOr(std::move(status), std::move(header));
 }
 
 absl::StatusOr<grpc::health::v1::HealthCheckResponse::ServingStatus> Client::CheckHealth(

@@ -65,6 +65,16 @@ class Client {
   absl::StatusOr<v1::TrainCodebookResponse> TrainCodebook(const v1::TrainCodebookRequest& request);
   absl::StatusOr<v1::GetStatsResponse> GetStats();
 
+  // Writes stored clip `clip_id` in `format` to the file `path` (client/download_file.h: put in
+  // place only once its size and SHA-256 match the server's header; DATA_LOSS otherwise, and
+  // the path is left as it was). Returns the header.
+  absl::StatusOr<v1::ExportedClip> ExportClip(int64_t clip_id, v1::ClipFormat format,
+                                              const std::string& path);
+  absl::StatusOr<v1::GetSkeletonResponse> GetSkeleton(int64_t skeleton_id);
+  // Writes a consistent copy of the server's database to the file `path`, verified and put in
+  // place the same way. Returns the header (what the copy holds).
+  absl::StatusOr<v1::BackupHeader> Backup(const std::string& path);
+
   // grpc.health.v1.Health/Check for `service` (empty: the whole server).
   absl::StatusOr<grpc::health::v1::HealthCheckResponse::ServingStatus> CheckHealth(
       const std::string& service = "");

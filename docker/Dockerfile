@@ -14,7 +14,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 
 # The project's own dependency list, so that the image follows it when a package is added.
 COPY scripts/install-deps.sh /src/scripts/install-deps.sh
-RUN bash /src/scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN bash /src/scripts/install-deps.sh --build-only && rm -rf /var/lib/apt/lists/*
 
 COPY . /src
 WORKDIR /src

@@ -340,6 +340,9 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
   new_clip.quantization =
       storage::Quantization{codebook->version, clip.quantized.runs, clip.quantized.histogram};
   MOTIONQ_ASSIGN_OR_RETURN(const auto put, store_->PutClip(new_clip));
+  ingested_uploads_.fetch_add(1, std::memory_order_relaxed);
+  ingested_bytes_.fetch_add(new_clip.amc.size, std::memory_order_relaxed);
+  ingested_frames_.fetch_add(clip.frame_count, std::memory_order_relaxed);
 
   StoredClip stored;
   stored.clip_id = put.id;
@@ -575,10 +578,47 @@ absl::StatusOr<TrainResult> MotionEngine::TrainCodebook(const TrainParams& param
 absl::StatusOr<EngineStats> MotionEngine::GetStats() {
   EngineStats stats;
   MOTIONQ_ASSIGN_OR_RETURN(stats.store, store_->GetStats());
-  stats.database_bytes =
-      FileSizeOrZero(options_.db_path) + FileSizeOrZero(options_.db_path + "-wal");
+  stats.database_bytes = database_bytes();
   stats.codebook = codebook();
   return stats;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Operations
+
+absl::StatusOr<storage::SkeletonRecord> MotionEngine::GetSkeleton(std::int64_t skeleton_id) {
+  return store_->GetSkeleton(skeleton_id);
+}
+
+absl::StatusOr<ClipExport> MotionEngine::ExportClip(std::int64_t clip_id, ClipFormat format) {
+  MOTIONQ_ASSIGN_OR_RETURN(ClipDetails clip, GetClip(clip_id, /*with_runs=*/false));
+  // Every stored clip is AMC, so both formats mean its own bytes.
+  if (!clip.record.has_raw_amc) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("clip ", clip_id,
+                     " was stored without its AMC bytes (the server ran with --retain-raw off)"));
+  }
+  auto bytes = store_->OpenRawAmc(clip_id);
+  if (absl::IsNotFound(bytes.status())) {
+    return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
+  }
+  if (!bytes.ok()) return bytes.status();
+  return ClipExport{std::move(clip), ClipFormat::kAmc, *std::move(bytes)};
+}
+
+absl::StatusOr<std::unique_ptr<storage::DatabaseSnapshot>> MotionEngine::Backup(
+    const std::function<absl::Status()>& keep_going) {
+  return store_->Snapshot(keep_going);
+}
+
+IngestCounts MotionEngine::ingest_counts() const {
+  return {ingested_uploads_.load(std::memory_order_relaxed),
+          ingested_bytes_.load(std::memory_order_relaxed),
+          ingested_frames_.load(std::memory_order_relaxed)};
+}
+
+std::int64_t MotionEngine::database_bytes() const {
+  return FileSizeOrZero(options_.db_path) + FileSizeOrZero(options_.db_path + "-wal");
 }
 
 }  // namespace motionq::engine

@@ -19,7 +19,9 @@
 #ifndef MOTIONQ_ENGINE_MOTION_ENGINE_H_
 #define MOTIONQ_ENGINE_MOTION_ENGINE_H_
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -39,7 +41,9 @@
 #include "core/skeleton.h"
 #include "engine/internal/amc_encoding_thread.h"
 #include "search/clip_index.h"
+#include "storage/database_snapshot.h"
 #include "storage/motion_store.h"
+#include "storage/raw_amc_reader.h"
 
 namespace motionq::engine {
 
@@ -182,6 +186,28 @@ struct TrainResult {
   double log_likelihood = 0;
 };
 
+// A motion file format an export can be asked for.
+enum class ClipFormat {
+  kStored,  // the format the clip was uploaded in
+  kAmc,
+};
+
+// A stored clip on its way out: its details (without runs) and its bytes, read a piece at a
+// time. In the clip's own format the bytes are the uploaded ones and `bytes.content_hash()` is
+// their SHA-256.
+struct ClipExport {
+  ClipDetails clip;
+  ClipFormat format = ClipFormat::kAmc;  // never kStored
+  storage::RawAmcReader bytes;
+};
+
+// What the engine has ingested since it was opened, through StoreClip.
+struct IngestCounts {
+  std::int64_t uploads = 0;  // successful StoreClip calls, new clips and repeats alike
+  std::int64_t bytes = 0;    // their AMC bytes
+  std::int64_t frames = 0;   // their AMC frames
+};
+
 struct EngineStats {
   storage::StoreStats store;
   std::int64_t database_bytes = 0;  // main file + write-ahead log
@@ -217,6 +243,21 @@ class MotionEngine {
 
   absl::StatusOr<TrainResult> TrainCodebook(const TrainParams& params);
   absl::StatusOr<EngineStats> GetStats();
+
+  // The stored skeleton (its ASF text as registered). NOT_FOUND for an unknown id.
+  absl::StatusOr<storage::SkeletonRecord> GetSkeleton(std::int64_t skeleton_id);
+  // NOT_FOUND for an unknown clip; FAILED_PRECONDITION when the clip was stored without its
+  // bytes (retain_raw_amc off); INVALID_ARGUMENT for a format the clip cannot be returned in.
+  absl::StatusOr<ClipExport> ExportClip(std::int64_t clip_id, ClipFormat format);
+  // A consistent copy of the database taken while everything else goes on (MotionStore::
+  // Snapshot; no writer lock is held). `keep_going` may stop it between steps.
+  absl::StatusOr<std::unique_ptr<storage::DatabaseSnapshot>> Backup(
+      const std::function<absl::Status()>& keep_going);
+
+  // Cheap figures for monitoring, safe to read at any time.
+  IngestCounts ingest_counts() const;
+  // Size of the database file and its write-ahead log, in bytes.
+  std::int64_t database_bytes() const;
 
   std::shared_ptr<const ActiveCodebook> codebook() const;
   const search::ClipIndex& index() const { return index_; }
@@ -255,6 +296,10 @@ class MotionEngine {
   std::unordered_map<std::int64_t, std::shared_ptr<const ResolvedSkeleton>> skeletons_;
 
   std::mutex write_mutex_;  // serialises database writes with their index updates
+
+  std::atomic<std::int64_t> ingested_uploads_{0};
+  std::atomic<std::int64_t> ingested_bytes_{0};
+  std::atomic<std::int64_t> ingested_frames_{0};
 };
 
 // "root:tx,ty,tz,rx,ry,rz;lowerback:rx,ry,rz;..." as storage records it.

@@ -1,16 +1,31 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package motionq needs to build, test and run.
 # Idempotent: does nothing when all packages are already present.
+#
+#   scripts/install-deps.sh               build and test (what scripts/test.sh and CI run)
+#   scripts/install-deps.sh --build-only  build only (the container's build stage)
 set -euo pipefail
 
 packages=(
   cmake g++ ninja-build pkg-config
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libspdlog-dev libsqlite3-dev zlib1g-dev libzstd-dev libssl-dev
+  libcpp-httplib-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libtinyxml2-dev libcli11-dev
   python3-grpcio python3-grpc-tools
   openssl sqlite3
 )
+# Only the tests run these: a real Prometheus scrapes the server in tests/server/prometheus_test.
+test_packages=(prometheus)
+
+case "${1:-}" in
+  --build-only) ;;
+  "") packages+=("${test_packages[@]}") ;;
+  *)
+    echo "usage: $0 [--build-only]" >&2
+    exit 2
+    ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

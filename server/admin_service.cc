@@ -1,6 +1,11 @@
 #include "server/admin_service.h"
 
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
 #include "server/grpc_status.h"
+#include "server/internal/chunk_writer.h"
 #include "server/proto_convert.h"
 
 namespace motionq::server {
@@ -40,6 +45,41 @@ grpc::Status AdminServiceImpl::GetStats(grpc::ServerContext* context,
   response->set_codebook_count(static_cast<std::uint32_t>(stats->store.codebook_count));
   response->set_database_bytes(static_cast<std::uint64_t>(stats->database_bytes));
   *response->mutable_active_codebook() = stats->codebook->codebook.ToProto();
+  return grpc::Status::OK;
+}
+
+grpc::Status AdminServiceImpl::Backup(grpc::ServerContext* context,
+                                      const v1::BackupRequest* request,
+                                      grpc::ServerWriter<v1::BackupResponse>* writer) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto seconds_since_start = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  auto snapshot = engine_.Backup([context] { return internal::CallLiveness(context); });
+  if (!snapshot.ok()) return ToGrpcStatus(snapshot.status());
+  storage::DatabaseSnapshot& copy = **snapshot;
+  spdlog::info("backup: copy of {} clips ({} bytes) ready in {:.2f} s", copy.stats().clip_count,
+               copy.size_bytes(), seconds_since_start());
+
+  v1::BackupResponse message;
+  v1::BackupHeader& header = *message.mutable_header();
+  header.set_size_bytes(static_cast<std::uint64_t>(copy.size_bytes()));
+  header.set_clip_count(static_cast<std::uint64_t>(copy.stats().clip_count));
+  header.set_skeleton_count(static_cast<std::uint64_t>(copy.stats().skeleton_count));
+  header.set_active_codebook_version(copy.stats().active_codebook_version);
+  header.set_schema_version(static_cast<std::uint32_t>(copy.stats().schema_version));
+  if (!writer->Write(message)) return ToGrpcStatus(internal::WriteFailure(context));
+  if (absl::Status sent = internal::WriteChunks(
+          context, writer, kBackupChunkBytes,
+          [&copy](char* out, std::size_t capacity) { return copy.Read(out, capacity); });
+      !sent.ok()) {
+    return ToGrpcStatus(sent);
+  }
+  auto sha256 = copy.FinishSha256();
+  if (!sha256.ok()) return ToGrpcStatus(sha256.status());
+  message.mutable_trailer()->set_sha256(*sha256);
+  if (!writer->Write(message)) return ToGrpcStatus(internal::WriteFailure(context));
+  spdlog::info("backup: {} bytes sent in {:.2f} s", copy.size_bytes(), seconds_since_start());
   return grpc::Status::OK;
 }
 

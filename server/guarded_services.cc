@@ -74,6 +74,20 @@ grpc::Status GuardedIngestService::DeleteClip(grpc::ServerContext* context,
                  [&] { return inner_.DeleteClip(context, request, response); });
 }
 
+grpc::Status GuardedIngestService::ExportClip(grpc::ServerContext* context,
+                                              const v1::ExportClipRequest* request,
+                                              grpc::ServerWriter<v1::ExportClipResponse>* writer) {
+  return Guarded(context, guards_, Role::kRead, Shape::kUnary,
+                 [&] { return inner_.ExportClip(context, request, writer); });
+}
+
+grpc::Status GuardedIngestService::GetSkeleton(grpc::ServerContext* context,
+                                               const v1::GetSkeletonRequest* request,
+                                               v1::GetSkeletonResponse* response) {
+  return Guarded(context, guards_, Role::kRead, Shape::kUnary,
+                 [&] { return inner_.GetSkeleton(context, request, response); });
+}
+
 grpc::ServerUnaryReactor* GuardedQueryService::SearchById(grpc::CallbackServerContext* context,
                                                           const v1::SearchByIdRequest* request,
                                                           v1::SearchResponse* response) {
@@ -105,6 +119,13 @@ grpc::Status GuardedAdminService::GetStats(grpc::ServerContext* context,
                                            v1::GetStatsResponse* response) {
   return Guarded(context, guards_, Role::kWrite, Shape::kUnary,
                  [&] { return inner_.GetStats(context, request, response); });
+}
+
+grpc::Status GuardedAdminService::Backup(grpc::ServerContext* context,
+                                         const v1::BackupRequest* request,
+                                         grpc::ServerWriter<v1::BackupResponse>* writer) {
+  return Guarded(context, guards_, Role::kWrite, Shape::kUnary,
+                 [&] { return inner_.Backup(context, request, writer); });
 }
 
 void GuardedServices::RegisterWith(grpc::ServerBuilder& builder) {

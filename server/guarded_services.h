@@ -3,8 +3,10 @@
 //
 // 1. the caller's token (server/auth.h), when the server has a tokens file, for the role the
 //    method needs: UNAUTHENTICATED / PERMISSION_DENIED;
-//      read:  QueryService (SearchById, SearchByExample), IngestService.GetClip, .ListClips
-//      write: IngestService.RegisterSkeleton, .UploadClip, .DeleteClip, AdminService (all)
+//      read:  QueryService (SearchById, SearchByExample), IngestService.GetClip, .ListClips,
+//             .ExportClip, .GetSkeleton
+//      write: IngestService.RegisterSkeleton, .UploadClip, .DeleteClip, AdminService (all,
+//             Backup included)
 // 2. for the clip streams (UploadClip, SearchByExample), a place in the UploadAdmission bound,
 //    waited for up to CallGuards::upload_wait: RESOURCE_EXHAUSTED when none came free. The place
 //    is held until the implementation returns.
@@ -54,6 +56,10 @@ class GuardedIngestService final : public v1::IngestService::Service {
                          v1::ListClipsResponse* response) override;
   grpc::Status DeleteClip(grpc::ServerContext* context, const v1::DeleteClipRequest* request,
                           v1::DeleteClipResponse* response) override;
+  grpc::Status ExportClip(grpc::ServerContext* context, const v1::ExportClipRequest* request,
+                          grpc::ServerWriter<v1::ExportClipResponse>* writer) override;
+  grpc::Status GetSkeleton(grpc::ServerContext* context, const v1::GetSkeletonRequest* request,
+                           v1::GetSkeletonResponse* response) override;
 
  private:
   v1::IngestService::Service& inner_;
@@ -90,6 +96,8 @@ class GuardedAdminService final : public v1::AdminService::Service {
                              v1::TrainCodebookResponse* response) override;
   grpc::Status GetStats(grpc::ServerContext* context, const v1::GetStatsRequest* request,
                         v1::GetStatsResponse* response) override;
+  grpc::Status Backup(grpc::ServerContext* context, const v1::BackupRequest* request,
+                      grpc::ServerWriter<v1::BackupResponse>* writer) override;
 
  private:
   v1::AdminService::Service& inner_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "server/grpc_status.h"
+#include "server/internal/chunk_writer.h"
 #include "server/internal/clip_stream.h"
 #include "server/proto_convert.h"
 
@@ -77,6 +78,38 @@ grpc::Status IngestServiceImpl::ListClips(grpc::ServerContext* context,
   if (!listing.ok()) return ToGrpcStatus(listing.status());
   for (const engine::ClipDetails& clip : listing->clips) ToProto(clip, response->add_clips());
   response->set_next_page_token(PageTokenOf(listing->next_after_id));
+  return grpc::Status::OK;
+}
+
+grpc::Status IngestServiceImpl::ExportClip(grpc::ServerContext* context,
+                                           const v1::ExportClipRequest* request,
+                                           grpc::ServerWriter<v1::ExportClipResponse>* writer) {
+  auto format = ClipFormatFromProto(request->format());
+  if (!format.ok()) return ToGrpcStatus(format.status());
+  auto exported = engine_.ExportClip(request->clip_id(), *format);
+  if (!exported.ok()) return ToGrpcStatus(exported.status());
+  v1::ExportClipResponse message;
+  v1::ExportedClip& header = *message.mutable_header();
+  ToProto(exported->clip, header.mutable_clip());
+  header.set_format(ClipFormatToProto(exported->format));
+  header.set_size_bytes(static_cast<std::uint64_t>(exported->bytes.size()));
+  header.set_sha256(exported->bytes.content_hash());
+  if (!writer->Write(message)) return ToGrpcStatus(internal::WriteFailure(context));
+  return ToGrpcStatus(
+      internal::WriteChunks(context, writer, kExportChunkBytes,
+                            [&bytes = exported->bytes](char* out, std::size_t capacity) {
+                              return bytes.Read(out, capacity);
+                            }));
+}
+
+grpc::Status IngestServiceImpl::GetSkeleton(grpc::ServerContext* context,
+                                            const v1::GetSkeletonRequest* request,
+                                            v1::GetSkeletonResponse* response) {
+  auto skeleton = engine_.GetSkeleton(request->skeleton_id());
+  if (!skeleton.ok()) return ToGrpcStatus(skeleton.status());
+  response->set_skeleton_id(skeleton->id);
+  response->set_name(skeleton->name);
+  response->set_asf_text(skeleton->asf_text);
   return grpc::Status::OK;
 }
 

@@ -1,4 +1,7 @@
 // motionq.v1.IngestService over a MotionEngine: request validation and proto conversion only.
+// ExportClip streams the clip in chunks of kExportChunkBytes, expanded from the stored copy as
+// they are sent, so an export never holds the clip whole; a client that stops reading only
+// stalls its own call.
 //
 // Thread safety: gRPC calls the handlers from many threads; the engine is thread-safe and the
 // service holds no other state. The engine must outlive the service.
@@ -9,6 +12,10 @@
 #include "motionq/v1/ingest.grpc.pb.h"
 
 namespace motionq::server {
+
+// Bytes per ExportClip chunk message: large enough that per-message costs vanish against the
+// copy, well under any client's 4 MiB default receive limit.
+inline constexpr std::size_t kExportChunkBytes = 1 << 20;
 
 class IngestServiceImpl final : public v1::IngestService::Service {
  public:
@@ -26,6 +33,10 @@ class IngestServiceImpl final : public v1::IngestService::Service {
                          v1::ListClipsResponse* response) override;
   grpc::Status DeleteClip(grpc::ServerContext* context, const v1::DeleteClipRequest* request,
                           v1::DeleteClipResponse* response) override;
+  grpc::Status ExportClip(grpc::ServerContext* context, const v1::ExportClipRequest* request,
+                          grpc::ServerWriter<v1::ExportClipResponse>* writer) override;
+  grpc::Status GetSkeleton(grpc::ServerContext* context, const v1::GetSkeletonRequest* request,
+                           v1::GetSkeletonResponse* response) override;
 
  private:
   engine::MotionEngine& engine_;

@@ -179,4 +179,20 @@ absl::StatusOr<std::int64_t> AfterIdOfPageToken(const std::string& token) {
   return after_id;
 }
 
+absl::StatusOr<engine::ClipFormat> ClipFormatFromProto(v1::ClipFormat format) {
+  switch (format) {
+    case v1::CLIP_FORMAT_UNSPECIFIED:
+      return engine::ClipFormat::kStored;
+    case v1::CLIP_FORMAT_AMC:
+      return engine::ClipFormat::kAmc;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown clip format ", static_cast<int>(format)));
+  }
+}
+
+v1::ClipFormat ClipFormatToProto(engine::ClipFormat format) {
+  return format == engine::ClipFormat::kAmc ? v1::CLIP_FORMAT_AMC : v1::CLIP_FORMAT_UNSPECIFIED;
+}
+
 }  // namespace motionq::server

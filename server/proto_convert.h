@@ -44,6 +44,9 @@ absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptio
 std::string PageTokenOf(std::int64_t after_id);
 absl::StatusOr<std::int64_t> AfterIdOfPageToken(const std::string& token);
 
+absl::StatusOr<engine::ClipFormat> ClipFormatFromProto(v1::ClipFormat format);
+v1::ClipFormat ClipFormatToProto(engine::ClipFormat format);
+
 }  // namespace motionq::server
 
 #endif  // MOTIONQ_SERVER_PROTO_CONVERT_H_

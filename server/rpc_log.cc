@@ -1,11 +1,14 @@
 #include "server/rpc_log.h"
 
 #include <absl/status/status.h>
+#include <grpcpp/server_context.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <string>
 #include <string_view>
+
+#include "server/logging.h"
 
 namespace motionq::server {
 namespace {
@@ -20,7 +23,9 @@ std::string StatusCodeName(grpc::StatusCode code) {
 class RpcLogInterceptor : public grpc::experimental::Interceptor {
  public:
   explicit RpcLogInterceptor(grpc::experimental::ServerRpcInfo* info)
-      : method_(info->method() ? info->method() : "?"), start_(std::chrono::steady_clock::now()) {}
+      : method_(info->method() ? info->method() : "?"),
+        context_(info->server_context()),
+        start_(std::chrono::steady_clock::now()) {}
 
   ~RpcLogInterceptor() override {
     // A call torn down before the handler produced a status (client gone, server shutdown).
@@ -28,6 +33,8 @@ class RpcLogInterceptor : public grpc::experimental::Interceptor {
   }
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    // The call's peer is known from its first batch on, not yet when the interceptor is made.
+    if (peer_.empty()) peer_ = context_->peer();
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
       const grpc::StatusCode code = methods->GetSendStatus().error_code();
       Log(StatusCodeName(code), LevelFor(code));
@@ -57,10 +64,12 @@ class RpcLogInterceptor : public grpc::experimental::Interceptor {
     const auto micros = std::chrono::duration_cast<std::chrono::microseconds>(
                             std::chrono::steady_clock::now() - start_)
                             .count();
-    spdlog::log(level, "rpc method={} code={} latency_us={}", method_, code, micros);
+    LogRpc(level, {method_, absl::string_view(code.data(), code.size()), micros, peer_});
   }
 
   std::string method_;
+  grpc::ServerContextBase* context_;
+  std::string peer_;
   std::chrono::steady_clock::time_point start_;
   bool logged_ = false;
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "server/server_metrics.h"
 #include "util/status.h"
 
 namespace motionq::server {
@@ -42,6 +43,25 @@ absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const Server
       CallGuards{server->security_->tokens(), server->uploads_.get(),
                  options.upload_admission_wait});
 
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  if (!options.metrics_listen.empty()) {
+    server->rpc_metrics_ = std::make_unique<metrics::RpcMetrics>(metrics::MethodsOfServices(
+        {"motionq.v1.IngestService", "motionq.v1.QueryService", "motionq.v1.AdminService",
+         "grpc.reflection.v1alpha.ServerReflection"}));
+    interceptors.push_back(
+        std::make_unique<metrics::RpcMetricsInterceptorFactory>(server->rpc_metrics_.get()));
+    // Before the gRPC port, so that a refused metrics address leaves nothing listening.
+    MOTIONQ_ASSIGN_OR_RETURN(
+        server->metrics_endpoint_,
+        metrics::MetricsEndpoint::Start({options.metrics_listen, options.security.tls,
+                                         server->security_->tokens(), options.security.insecure},
+                                        [s = server.get()] {
+                                          return RenderServerMetrics(*s->rpc_metrics_, *s->engine_,
+                                                                     *s->uploads_);
+                                        }));
+  }
+  interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
+
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -53,8 +73,6 @@ absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const Server
   // TLB shootdowns on exit) then costs more than a search. Idle threads are cheap: keep some.
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 2);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 16);
-  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
-  interceptors.push_back(std::make_unique<RpcLogInterceptorFactory>());
   builder.experimental().SetInterceptorCreators(std::move(interceptors));
 
   server->server_ = builder.BuildAndStart();
@@ -69,6 +87,7 @@ absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const Server
     }
   }
   spdlog::info("listening on {}", server->address());
+  if (server->metrics_endpoint_) spdlog::info("metrics on {}", server->metrics_endpoint_->url());
   spdlog::info("security: {}; at most {} uploads at once", server->security_->description(),
                options.max_concurrent_uploads);
   for (const std::string& warning : server->security_->warnings()) spdlog::warn("{}", warning);

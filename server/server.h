@@ -1,5 +1,6 @@
 // MotionqServer: the motionq gRPC server, with the ingest, query and admin services, standard
-// health checking (grpc.health.v1) and server reflection, and one log line per RPC.
+// health checking (grpc.health.v1) and server reflection, one log line per RPC and, when asked
+// for, a Prometheus /metrics endpoint (server/server_metrics.h).
 //
 // Start checks the security options (server/security.h: TLS files, tokens file, the rule that a
 // non-loopback address needs TLS and tokens or --insecure) and opens the database (installing
@@ -25,6 +26,8 @@
 #include "server/admin_service.h"
 #include "server/guarded_services.h"
 #include "server/ingest_service.h"
+#include "server/metrics/metrics_endpoint.h"
+#include "server/metrics/rpc_metrics.h"
 #include "server/query_service.h"
 #include "server/rpc_log.h"
 #include "server/security.h"
@@ -35,6 +38,9 @@ namespace motionq::server {
 struct ServerOptions {
   // host:port; port 0 lets the OS choose (see MotionqServer::port).
   std::string listen = "127.0.0.1:50051";
+  // host:port of the Prometheus /metrics endpoint (server/server_metrics.h); empty: none, and
+  // no per-call metrics work either. Under the same exposure rule and TLS as `listen`.
+  std::string metrics_listen;
   engine::EngineOptions engine;
   // TLS, tokens and --insecure (server/security.h).
   SecurityOptions security;
@@ -58,6 +64,8 @@ class MotionqServer {
   void Wait();
 
   engine::MotionEngine& engine() { return *engine_; }
+  // The /metrics URL, or empty when metrics are off.
+  std::string metrics_url() const { return metrics_endpoint_ ? metrics_endpoint_->url() : ""; }
 
  private:
   MotionqServer() = default;
@@ -71,6 +79,8 @@ class MotionqServer {
   std::unique_ptr<ServerSecurity> security_;
   std::unique_ptr<UploadAdmission> uploads_;
   std::unique_ptr<GuardedServices> services_;  // token and admission checks before the services
+  std::unique_ptr<metrics::RpcMetrics> rpc_metrics_;  // null when metrics are off
+  std::unique_ptr<metrics::MetricsEndpoint> metrics_endpoint_;
   std::unique_ptr<grpc::Server> server_;
   std::once_flag shutdown_once_;
 };

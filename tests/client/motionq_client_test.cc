@@ -7,9 +7,13 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "client/channel.h"
 #include "tests/client/cli_test_util.h"
@@ -128,6 +132,81 @@ TEST(MotionqClientTest, TheDeadlineBoundsAllAttemptsTogether) {
   EXPECT_TRUE(absl::IsDeadlineExceeded(response.status())) << response.status();
   EXPECT_GE(elapsed, std::chrono::milliseconds(700));
   EXPECT_LT(elapsed, std::chrono::milliseconds(2000));
+}
+
+std::vector<std::string> FilesIn(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(MotionqClientTest, ExportWritesTheUploadedBytesAndFailuresLeaveTheFileAlone) {
+  TempDir dir;
+  ServerProcess server(dir.path() / "motionq.db");
+  Client client = MakeClient(server.address());
+  absl::StatusOr<v1::UploadClipResponse> uploaded =
+      client.UploadClip(Metadata("131_07.amc", "131.asf"), TestDataPath("131_07.amc"));
+  ASSERT_TRUE(uploaded.ok()) << uploaded.status();
+
+  const std::filesystem::path out_dir = dir.path() / "out";
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path out = out_dir / "clip.amc";
+  absl::StatusOr<v1::ExportedClip> header =
+      client.ExportClip(uploaded->clip_id(), v1::CLIP_FORMAT_UNSPECIFIED, out.string());
+  ASSERT_TRUE(header.ok()) << header.status();
+  EXPECT_EQ(ReadFile(out), ReadFile(TestDataPath("131_07.amc")));  // CRLF and all
+  EXPECT_EQ(header->size_bytes(), std::filesystem::file_size(out));
+  EXPECT_EQ(header->clip().name(), "131_07.amc");
+  EXPECT_EQ(std::filesystem::status(out).permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+
+  // A failed export neither touches the file nor leaves a partial one.
+  std::ofstream(out, std::ios::trunc) << "what was here";
+  absl::StatusOr<v1::ExportedClip> missing =
+      client.ExportClip(uploaded->clip_id() + 9, v1::CLIP_FORMAT_UNSPECIFIED, out.string());
+  EXPECT_TRUE(absl::IsNotFound(missing.status())) << missing.status();
+  EXPECT_EQ(ReadFile(out), "what was here");
+  EXPECT_EQ(FilesIn(out_dir), std::vector<std::string>{"clip.amc"});
+  absl::StatusOr<v1::ExportedClip> unwritable = client.ExportClip(
+      uploaded->clip_id(), v1::CLIP_FORMAT_UNSPECIFIED, (dir.path() / "no" / "x.amc").string());
+  EXPECT_TRUE(absl::IsNotFound(unwritable.status())) << unwritable.status();
+
+  absl::StatusOr<v1::GetSkeletonResponse> skeleton = client.GetSkeleton(uploaded->skeleton_id());
+  ASSERT_TRUE(skeleton.ok()) << skeleton.status();
+  EXPECT_EQ(skeleton->asf_text(), ReadFile(TestDataPath("131.asf")));
+}
+
+TEST(MotionqClientTest, BackupWritesADatabaseAServerCanServe) {
+  TempDir dir;
+  std::int64_t clip_id = 0;
+  const std::filesystem::path copy = dir.path() / "backup" / "copy.db";
+  std::filesystem::create_directories(copy.parent_path());
+  {
+    ServerProcess server(dir.path() / "motionq.db");
+    Client client = MakeClient(server.address());
+    for (const char* name : {"07_01.amc", "07_02.amc"}) {
+      absl::StatusOr<v1::UploadClipResponse> uploaded =
+          client.UploadClip(Metadata(name, "07.asf"), TestDataPath(name));
+      ASSERT_TRUE(uploaded.ok()) << uploaded.status();
+      clip_id = uploaded->clip_id();
+    }
+    absl::StatusOr<v1::BackupHeader> header = client.Backup(copy.string());
+    ASSERT_TRUE(header.ok()) << header.status();
+    EXPECT_EQ(header->clip_count(), 2u);
+    EXPECT_EQ(header->size_bytes(), std::filesystem::file_size(copy));
+    EXPECT_EQ(FilesIn(copy.parent_path()), std::vector<std::string>{"copy.db"});
+  }
+  ServerProcess restored(copy);
+  Client client = MakeClient(restored.address());
+  absl::StatusOr<v1::GetStatsResponse> stats = client.GetStats();
+  ASSERT_TRUE(stats.ok()) << stats.status();
+  EXPECT_EQ(stats->clip_count(), 2u);
+  const std::filesystem::path exported = dir.path() / "07_02.amc";
+  ASSERT_TRUE(client.ExportClip(clip_id, v1::CLIP_FORMAT_AMC, exported.string()).ok());
+  EXPECT_EQ(ReadFile(exported), ReadFile(TestDataPath("07_02.amc")));
 }
 
 }  // namespace

@@ -155,7 +155,7 @@ class AuthServerTest : public ::testing::Test {
 
 TEST_F(AuthServerTest, EveryMethodRefusesMissingOrUnknownTokens) {
   const std::vector<std::string> methods = AllMethods();
-  ASSERT_EQ(methods.size(), 9u);
+  ASSERT_EQ(methods.size(), 12u);
   for (const std::string& method : methods) {
     grpc::Status status = testing::RawCall(channel_, method, "");
     EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAUTHENTICATED) << method;
@@ -189,7 +189,7 @@ TEST_F(AuthServerTest, ReadTokenReadsButCannotWrite) {
   for (const char* method :
        {"/motionq.v1.IngestService/RegisterSkeleton", "/motionq.v1.IngestService/UploadClip",
         "/motionq.v1.IngestService/DeleteClip", "/motionq.v1.AdminService/TrainCodebook",
-        "/motionq.v1.AdminService/GetStats"}) {
+        "/motionq.v1.AdminService/GetStats", "/motionq.v1.AdminService/Backup"}) {
     const grpc::Status status = testing::RawCall(channel_, method, "", kReadToken);
     EXPECT_EQ(status.error_code(), grpc::StatusCode::PERMISSION_DENIED) << method;
     EXPECT_EQ(status.error_message(), "this call needs a write token");
@@ -209,6 +209,13 @@ TEST_F(AuthServerTest, ReadTokenReadsButCannotWrite) {
                             get.SerializeAsString(), kReadToken);
   EXPECT_NE(status.error_code(), grpc::StatusCode::UNAUTHENTICATED);
   EXPECT_NE(status.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  // Getting stored data back is reading too.
+  status = testing::RawCall(channel_, "/motionq.v1.IngestService/ExportClip",
+                            get.SerializeAsString(), kReadToken);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND) << status.error_message();
+  status = testing::RawCall(channel_, "/motionq.v1.IngestService/GetSkeleton",
+                            get.SerializeAsString(), kReadToken);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND) << status.error_message();
 }
 
 TEST_F(AuthServerTest, WriteTokenWritesAndReads) {

@@ -16,19 +16,6 @@
 namespace motionq::server::testing {
 namespace {
 
-struct SampleClip {
-  const char* amc;
-  const char* asf;
-  const char* label;
-};
-
-// 141 has no ASF of its own; CMU skeletons share one layout (tests/data/README.md).
-constexpr SampleClip kSamples[] = {
-    {"07_01.amc", "07.asf", "walk"}, {"07_02.amc", "07.asf", "walk"},
-    {"09_01.amc", "09.asf", "run"},  {"16_35.amc", "16.asf", "run"},
-    {"141_01.amc", "07.asf", "run"}, {"131_07.amc", "131.asf", "jump"},
-};
-
 class ServerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { spdlog::set_level(spdlog::level::warn); }
@@ -51,7 +38,7 @@ class ServerTest : public ::testing::Test {
   // Uploads every sample clip; returns clip ids by file name.
   std::map<std::string, std::int64_t> UploadSamples() {
     std::map<std::string, std::int64_t> ids;
-    for (const SampleClip& sample : kSamples) {
+    for (const SampleClip& sample : kSampleClips) {
       v1::UploadClipResponse response;
       const grpc::Status status = UploadClip(
           server_.ingest(), ClipMetadataFor(sample.amc, RegisterSkeleton(sample.asf), sample.label),
@@ -167,7 +154,7 @@ TEST_F(ServerTest, SearchByExampleFindsTheStoredClipFirstAtDistanceZero) {
     EXPECT_EQ(response.rerank(), v1::RERANK_DTW_FEATURES);
     EXPECT_GT(response.query_symbols_size(), 0);
   }
-  EXPECT_EQ(server_.ClipCount(), std::size(kSamples));  // searching stored nothing
+  EXPECT_EQ(server_.ClipCount(), std::size(kSampleClips));  // searching stored nothing
 }
 
 TEST_F(ServerTest, SearchByIdReturnsAClipOfTheSameCategoryFirst) {
@@ -193,7 +180,7 @@ TEST_F(ServerTest, HistogramOnlyAndSymbolDtwModes) {
   const auto ids = UploadSamples();
   const v1::SearchResponse histogram = SearchById(ids.at("09_01.amc"), 10, v1::RERANK_NONE);
   EXPECT_EQ(histogram.rerank(), v1::RERANK_NONE);
-  ASSERT_EQ(histogram.hits_size(), static_cast<int>(std::size(kSamples)) - 1);
+  ASSERT_EQ(histogram.hits_size(), static_cast<int>(std::size(kSampleClips)) - 1);
   for (int i = 0; i < histogram.hits_size(); ++i) {
     EXPECT_EQ(histogram.hits(i).distance(), histogram.hits(i).histogram_distance());
     if (i > 0) {
@@ -268,7 +255,7 @@ TEST_F(ServerTest, ListGetAndDelete) {
     for (const v1::ClipSummary& clip : response.clips()) listed.push_back(clip.clip_id());
     token = response.next_page_token();
   } while (!token.empty());
-  EXPECT_EQ(listed.size(), std::size(kSamples));
+  EXPECT_EQ(listed.size(), std::size(kSampleClips));
   EXPECT_TRUE(std::is_sorted(listed.begin(), listed.end()));
 
   {
@@ -288,7 +275,7 @@ TEST_F(ServerTest, ListGetAndDelete) {
     v1::DeleteClipResponse response;
     ASSERT_TRUE(server_.ingest().DeleteClip(&context, request, &response).ok());
   }
-  EXPECT_EQ(server_.ClipCount(), std::size(kSamples) - 1);
+  EXPECT_EQ(server_.ClipCount(), std::size(kSampleClips) - 1);
   const v1::SearchResponse remaining = SearchById(ids.at("07_01.amc"), 10);
   for (const v1::SearchHit& hit : remaining.hits()) {
     EXPECT_NE(hit.clip_id(), victim);
@@ -332,7 +319,7 @@ TEST_F(ServerTest, BadClipsAreRejectedWithTheReadersMessageAndNothingIsStored) {
   ExpectRejectedClip("", "");
 
   // The server keeps serving, and the good clips are untouched.
-  EXPECT_EQ(server_.ClipCount(), std::size(kSamples));
+  EXPECT_EQ(server_.ClipCount(), std::size(kSampleClips));
   EXPECT_GE(SearchById(1).hits_size(), 1);
 }
 
@@ -447,7 +434,7 @@ TEST_F(ServerTest, RestartOnTheSameFileAnswersTheSame) {
   for (std::int64_t id : queries) before.push_back(SearchById(id));
   server_.Stop();
   server_.Start();
-  EXPECT_EQ(server_.ClipCount(), std::size(kSamples));
+  EXPECT_EQ(server_.ClipCount(), std::size(kSampleClips));
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const v1::SearchResponse after = SearchById(queries[q]);
     ASSERT_EQ(after.hits_size(), before[q].hits_size());
@@ -467,12 +454,12 @@ TEST_F(ServerTest, TrainCodebookSwitchesEveryClipToTheNewVersion) {
   const grpc::Status status = server_.admin().TrainCodebook(&context, request, &trained);
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(trained.codebook_version(), 2);
-  EXPECT_EQ(trained.training_clip_count(), std::size(kSamples));
-  EXPECT_EQ(trained.requantized_clip_count(), std::size(kSamples));
+  EXPECT_EQ(trained.training_clip_count(), std::size(kSampleClips));
+  EXPECT_EQ(trained.requantized_clip_count(), std::size(kSampleClips));
 
   const v1::SearchResponse response = SearchById(ids.at("07_01.amc"), 10, v1::RERANK_NONE);
   EXPECT_EQ(response.codebook_version(), 2);
-  EXPECT_EQ(response.hits_size(), static_cast<int>(std::size(kSamples)) - 1);
+  EXPECT_EQ(response.hits_size(), static_cast<int>(std::size(kSampleClips)) - 1);
   grpc::ClientContext stats_context;
   v1::GetStatsResponse stats;
   ASSERT_TRUE(server_.admin().GetStats(&stats_context, v1::GetStatsRequest(), &stats).ok());
@@ -535,9 +522,9 @@ TEST_F(ServerTest, ConcurrentUploadsAndQueriesLoseNothing) {
   }
   for (std::thread& thread : threads) thread.join();
   EXPECT_EQ(failures.load(), 0);
-  EXPECT_EQ(server_.ClipCount(), std::size(kSamples) + kThreads * kUploadsPerThread);
+  EXPECT_EQ(server_.ClipCount(), std::size(kSampleClips) + kThreads * kUploadsPerThread);
   EXPECT_EQ(server_.server().engine().index().size(),
-            std::size(kSamples) + kThreads * kUploadsPerThread);
+            std::size(kSampleClips) + kThreads * kUploadsPerThread);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
 #include <gtest/gtest.h>
+#include <openssl/sha.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -111,6 +112,64 @@ grpc::Status SearchByExample(v1::QueryService::Stub& stub, const v1::ExampleMeta
                              std::size_t chunk_bytes) {
   return StreamClip<v1::SearchByExampleRequest>(stub, &v1::QueryService::Stub::SearchByExample,
                                                 metadata, amc, response, chunk_bytes);
+}
+
+grpc::Status ExportClip(v1::IngestService::Stub& stub, const v1::ExportClipRequest& request,
+                        v1::ExportedClip* header, std::string* bytes, int* chunks) {
+  grpc::ClientContext context;
+  auto reader = stub.ExportClip(&context, request);
+  v1::ExportClipResponse message;
+  int count = 0;
+  bool first = true;
+  while (reader->Read(&message)) {
+    if (first) {
+      EXPECT_EQ(message.payload_case(), v1::ExportClipResponse::kHeader);
+      *header = message.header();
+      first = false;
+      continue;
+    }
+    EXPECT_EQ(message.payload_case(), v1::ExportClipResponse::kChunk);
+    bytes->append(message.chunk());
+    ++count;
+  }
+  if (chunks != nullptr) *chunks = count;
+  return reader->Finish();
+}
+
+grpc::Status Backup(v1::AdminService::Stub& stub, v1::BackupHeader* header, std::string* bytes,
+                    v1::BackupTrailer* trailer) {
+  grpc::ClientContext context;
+  auto reader = stub.Backup(&context, v1::BackupRequest());
+  v1::BackupResponse message;
+  while (reader->Read(&message)) {
+    switch (message.payload_case()) {
+      case v1::BackupResponse::kHeader:
+        EXPECT_TRUE(bytes->empty()) << "header after chunks";
+        *header = message.header();
+        break;
+      case v1::BackupResponse::kChunk:
+        bytes->append(message.chunk());
+        break;
+      case v1::BackupResponse::kTrailer:
+        *trailer = message.trailer();
+        break;
+      default:
+        ADD_FAILURE() << "empty backup message";
+    }
+  }
+  return reader->Finish();
+}
+
+std::string Sha256Hex(std::string_view bytes) {
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned char byte : digest) {
+    hex.push_back(kHex[byte >> 4]);
+    hex.push_back(kHex[byte & 0xf]);
+  }
+  return hex;
 }
 
 v1::ClipMetadata ClipMetadataFor(const std::string& name, std::int64_t skeleton_id,

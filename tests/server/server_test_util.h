@@ -18,6 +18,20 @@
 
 namespace motionq::server::testing {
 
+struct SampleClip {
+  const char* amc;
+  const char* asf;
+  const char* label;
+};
+
+// The clips of tests/data with their skeletons and categories: LF and CRLF files over four
+// skeletons (141 has no ASF of its own; CMU skeletons share one layout, tests/data/README.md).
+inline constexpr SampleClip kSampleClips[] = {
+    {"07_01.amc", "07.asf", "walk"}, {"07_02.amc", "07.asf", "walk"},
+    {"09_01.amc", "09.asf", "run"},  {"16_35.amc", "16.asf", "run"},
+    {"141_01.amc", "07.asf", "run"}, {"131_07.amc", "131.asf", "jump"},
+};
+
 // The bytes of tests/data/<name>.
 std::string ReadTestData(const std::string& name);
 
@@ -72,6 +86,16 @@ grpc::Status UploadClip(v1::IngestService::Stub& stub, const v1::ClipMetadata& m
 grpc::Status SearchByExample(v1::QueryService::Stub& stub, const v1::ExampleMetadata& metadata,
                              std::string_view amc, v1::SearchResponse* response,
                              std::size_t chunk_bytes = 16 * 1024);
+
+// Reads a whole ExportClip stream: its header, the bytes of its chunks and their count.
+grpc::Status ExportClip(v1::IngestService::Stub& stub, const v1::ExportClipRequest& request,
+                        v1::ExportedClip* header, std::string* bytes, int* chunks = nullptr);
+// Reads a whole Backup stream.
+grpc::Status Backup(v1::AdminService::Stub& stub, v1::BackupHeader* header, std::string* bytes,
+                    v1::BackupTrailer* trailer);
+
+// Lowercase hex SHA-256.
+std::string Sha256Hex(std::string_view bytes);
 
 // Metadata naming a stored skeleton.
 v1::ClipMetadata ClipMetadataFor(const std::string& name, std::int64_t skeleton_id,

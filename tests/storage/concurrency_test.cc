@@ -14,24 +14,9 @@ namespace {
 
 using testing::MakeQuantization;
 using testing::MakeTestClip;
-using testing::TempDir;
 using testing::TestClip;
 
-struct Fixture {
-  TempDir dir;
-  std::unique_ptr<MotionStore> store;
-  std::int64_t skeleton_id = 0;
-  std::int64_t version = 0;
-
-  Fixture() {
-    auto opened = MotionStore::Open(dir.File("motion.db"));
-    EXPECT_TRUE(opened.ok()) << opened.status();
-    store = std::move(*opened);
-    skeleton_id = store->PutSkeleton(testing::MakeSkeleton("s"))->id;
-    version = *store->AddCodebook("cb");
-    EXPECT_TRUE(store->ActivateCodebook(version, {}).ok());
-  }
-
+struct Fixture : testing::ActiveStore {
   absl::Status Ingest(int n) {
     TestClip clip = MakeTestClip("clip" + std::to_string(n), skeleton_id, n, 120, 32);
     clip.quantization = MakeQuantization(clip.features, version, n);

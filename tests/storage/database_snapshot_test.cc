@@ -21,26 +21,11 @@ namespace {
 using ::testing::IsEmpty;
 using testing::MakeQuantization;
 using testing::MakeTestClip;
-using testing::TempDir;
 using testing::TestClip;
 
 constexpr int kAmcKib = 128;
 
-struct Fixture {
-  TempDir dir;
-  std::unique_ptr<MotionStore> store;
-  std::int64_t skeleton_id = 0;
-  std::int64_t version = 0;
-
-  Fixture() {
-    auto opened = MotionStore::Open(dir.File("motion.db"));
-    EXPECT_TRUE(opened.ok()) << opened.status();
-    store = std::move(*opened);
-    skeleton_id = store->PutSkeleton(testing::MakeSkeleton("s"))->id;
-    version = *store->AddCodebook("cb");
-    EXPECT_TRUE(store->ActivateCodebook(version, {}).ok());
-  }
-
+struct Fixture : testing::ActiveStore {
   TestClip Clip(int n, int amc_kib = kAmcKib) const {
     TestClip clip = MakeTestClip("clip" + std::to_string(n), skeleton_id, n, 40, amc_kib);
     clip.quantization = MakeQuantization(clip.features, version, n);

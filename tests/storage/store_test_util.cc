@@ -24,6 +24,15 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ignored);
 }
 
+ActiveStore::ActiveStore() {
+  auto opened = MotionStore::Open(dir.File("motion.db"));
+  EXPECT_TRUE(opened.ok()) << opened.status();
+  store = std::move(*opened);
+  skeleton_id = store->PutSkeleton(MakeSkeleton("s"))->id;
+  version = *store->AddCodebook("cb");
+  EXPECT_TRUE(store->ActivateCodebook(version, {}).ok());
+}
+
 NewClip TestClip::ToNewClip() const {
   NewClip clip;
   clip.metadata = metadata;

@@ -3,6 +3,7 @@
 #define MOTIONQ_TESTS_STORAGE_STORE_TEST_UTIL_H_
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -48,6 +49,16 @@ NewSkeleton MakeSkeleton(const std::string& name);
 
 std::string ReadFileBytes(const std::string& path);
 void WriteFileBytes(const std::string& path, const std::string& bytes);
+
+// A store in a fresh folder (file motion.db) with one skeleton and an active codebook, ready
+// for clips.
+struct ActiveStore {
+  ActiveStore();
+  TempDir dir;
+  std::unique_ptr<MotionStore> store;
+  std::int64_t skeleton_id = 0;
+  std::int64_t version = 0;
+};
 
 // Row count of `table` read through a separate raw SQLite connection.
 std::int64_t CountRows(const std::string& db_path, const std::string& table);
