@@ -53,7 +53,8 @@ ENV MOTIONQ_LISTEN=0.0.0.0:50051 \
 # The SQLite database (and its -wal/-shm files) lives here; mount a named volume to keep it.
 VOLUME ["/data"]
 WORKDIR /data
-EXPOSE 50051
+# gRPC; and Prometheus metrics when MOTIONQ_METRICS_LISTEN=0.0.0.0:9464 is set.
+EXPOSE 50051 9464
 USER motionq
 
 # Asks the standard grpc.health.v1 service on the port the server listens on.

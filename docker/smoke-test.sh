@@ -7,7 +7,9 @@
 # 3. builds docker/Dockerfile with buildah; checks that the server refuses plain text on 0.0.0.0
 #    unless MOTIONQ_INSECURE=on; starts the image with podman on a fresh named volume;
 # 4. waits for grpc.health.v1 SERVING (host client and the image's own HEALTHCHECK), uploads
-#    sample clips from tests/data with the host's client, searches;
+#    sample clips from tests/data with the host's client, searches; reads /metrics (the upload
+#    and search counts must be there), checks that every log line is a JSON object
+#    (MOTIONQ_LOG_FORMAT=json), exports a clip (byte-identical) and takes a backup;
 # 5. stops the container (SIGTERM: must exit 0), starts a new one on the same volume, checks that
 #    the clips survived and that the search answers the same;
 # 6. removes the containers, the volume and the image it made (the base image is kept for the
@@ -137,13 +139,25 @@ echo "image size $((image_size / 1000000)) MB, $(((image_size - base_size) / 100
 
 # --- 4. run, health, upload, search ----------------------------------------------------------
 server=
+metrics=
 start_container() {
-  # Plain text on 0.0.0.0 inside is allowed explicitly: the port is published on loopback only.
-  pm run -d --name "$container" -p 127.0.0.1::50051 -v "$volume:/data" -e MOTIONQ_INSECURE=on \
+  # Plain text on 0.0.0.0 inside is allowed explicitly: the ports are published on loopback only.
+  pm run -d --name "$container" -p 127.0.0.1::50051 -p 127.0.0.1::9464 -v "$volume:/data" \
+    -e MOTIONQ_INSECURE=on -e MOTIONQ_METRICS_LISTEN=0.0.0.0:9464 -e MOTIONQ_LOG_FORMAT=json \
     "$image" >/dev/null
   server=$(pm port "$container" 50051/tcp)
   server=${server/0.0.0.0/127.0.0.1}
-  echo "container $container publishes 50051 on $server"
+  metrics=$(pm port "$container" 9464/tcp)
+  metrics=http://${metrics/0.0.0.0/127.0.0.1}/metrics
+  echo "container $container publishes 50051 on $server, metrics on $metrics"
+}
+# metric NAME{LABELS}: its value on the container's /metrics page (empty when absent).
+metric() {
+  python3 -c 'import sys, urllib.request
+page = urllib.request.urlopen(sys.argv[1], timeout=5).read().decode()
+for line in page.splitlines():
+    if line.rsplit(" ", 1)[0] == sys.argv[2]:
+        print(line.rsplit(" ", 1)[1])' "$metrics" "$1"
 }
 
 wait_serving() {
@@ -209,6 +223,29 @@ others=$(IFS=,; echo "${ids[*]:1}")
   fail "hits are not in increasing distance: $hits_before"
 echo "server log, last lines:"
 pm logs --tail 3 "$container" 2>&1 | sed 's/^/  /'
+
+step "metrics, JSON logs, export, backup"
+uploads=$(metric 'grpc_server_handled_total{grpc_method="UploadClip",grpc_service="motionq.v1.IngestService",grpc_type="client_stream",grpc_code="OK"}')
+[ "$uploads" = "${#clips[@]}" ] || fail "/metrics counts ${uploads:-no} uploads, expected ${#clips[@]}"
+searches=$(metric 'grpc_server_handled_total{grpc_method="SearchById",grpc_service="motionq.v1.QueryService",grpc_type="unary",grpc_code="OK"}')
+[ "$searches" = 1 ] || fail "/metrics counts ${searches:-no} searches, expected 1"
+echo "/metrics: $uploads uploads, $searches search, $(metric motionq_clips_indexed) clips indexed"
+pm logs "$container" 2>/dev/null | python3 -c 'import json, sys
+lines = [line for line in sys.stdin if line.strip()]
+rpcs = [json.loads(line) for line in lines]
+assert all(isinstance(r, dict) and "time" in r and "level" in r for r in rpcs), "not JSON lines"
+rpcs = [r for r in rpcs if r.get("message") == "rpc"]
+assert rpcs and all({"method", "code", "duration_us", "peer"} <= r.keys() for r in rpcs), rpcs
+print("log: %d JSON lines, %d of them RPCs" % (len(lines), len(rpcs)))' ||
+  fail "the server's log is not one JSON object per line"
+scratch=$(mktemp -d /tmp/motionq-smoke-XXXXXX)
+"$client" --server "$server" export "${ids[0]}" --out "$scratch/clip.amc" >/dev/null ||
+  fail "export of clip ${ids[0]} failed"
+cmp -s "$scratch/clip.amc" tests/data/07_01.amc || fail "the exported clip differs from the upload"
+echo "export: clip ${ids[0]} is byte-identical to tests/data/07_01.amc"
+"$client" --server "$server" backup --out "$scratch/backup.db" | head -1 || fail "backup failed"
+[ "$(head -c 15 "$scratch/backup.db")" = "SQLite format 3" ] || fail "the backup is not a SQLite file"
+rm -rf "$scratch"
 
 # --- 5. restart on the same volume -----------------------------------------------------------
 step "stop (SIGTERM), remove the container, start a new one on the same volume"

@@ -28,12 +28,6 @@ void Append(spdlog::memory_buf_t& out, absl::string_view text) {
 
 }  // namespace
 
-absl::StatusOr<LogFormat> ParseLogFormat(absl::string_view name) {
-  if (name == "text") return LogFormat::kText;
-  if (name == "json") return LogFormat::kJson;
-  return absl::InvalidArgumentError(absl::StrCat("expected text or json, got \"", name, "\""));
-}
-
 void AppendJsonEscaped(absl::string_view text, spdlog::memory_buf_t& out) {
   static constexpr char kHex[] = "0123456789abcdef";
   for (const char c : text) {

@@ -20,15 +20,11 @@
 #include <cstdint>
 #include <memory>
 
-#include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 
 namespace motionq::server {
 
 enum class LogFormat { kText, kJson };
-
-// "text" or "json"; INVALID_ARGUMENT otherwise.
-absl::StatusOr<LogFormat> ParseLogFormat(absl::string_view name);
 
 // Makes the default logger write to `sink` in `format`, at `level`.
 void ConfigureLogging(LogFormat format, spdlog::sink_ptr sink, spdlog::level::level_enum level);

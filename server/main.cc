@@ -9,11 +9,13 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "core/knn.h"
+#include "server/logging.h"
 #include "server/process_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
@@ -40,9 +42,9 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  spdlog::set_default_logger(spdlog::stderr_logger_mt("motionq-server"));
-  spdlog::set_level(spdlog::level::from_str(config->log_level));
-  spdlog::flush_on(spdlog::level::info);
+  motionq::server::ConfigureLogging(config->log_format,
+                                    std::make_shared<spdlog::sinks::stderr_sink_mt>(),
+                                    spdlog::level::from_str(config->log_level));
 
   auto server = MotionqServer::Start(config->server);
   if (!server.ok()) {

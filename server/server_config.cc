@@ -14,12 +14,14 @@ namespace motionq::server {
 namespace {
 
 constexpr OptionName kLogLevels[] = {{"trace"}, {"debug"}, {"info"}, {"warn"}, {"error"}, {"off"}};
+constexpr OptionName kLogFormats[] = {{"text"}, {"json"}};
 
 // A configuration and the flag values parsed into it, some of which need converting after the
 // parse.
 struct Flags {
   ServerConfig config;
   std::int64_t shutdown_grace_seconds = 10;
+  std::string log_format = "text";
 };
 
 const CLI::Validator kNotEmpty(
@@ -48,6 +50,8 @@ std::unique_ptr<CommandLine> ServerCommandLine(Flags* flags) {
       ->check(kNotEmpty);
   with_variable(AddChoice(app, "--log-level", &flags->config.log_level, kLogLevels, "LEVEL",
                           "least severe message logged"));
+  with_variable(AddChoice(app, "--log-format", &flags->log_format, kLogFormats, "FORMAT",
+                          "text for people, json for log collectors (one object per line)"));
   with_variable(AddInteger(app, "--max-upload-bytes", &engine.max_upload_bytes, std::uint64_t{1},
                            std::uint64_t{1} << 40, "N", "largest AMC upload"));
   with_variable(AddText(app, "--codebook", &engine.default_codebook_path, "PATH",
@@ -69,6 +73,9 @@ std::unique_ptr<CommandLine> ServerCommandLine(Flags* flags) {
                         "require bearer tokens: lines \"TOKEN read|write\""));
   with_variable(AddSwitch(app, "--insecure", &security.insecure,
                           "allow a non-loopback address without TLS and tokens"));
+  with_variable(AddText(app, "--metrics-listen", &server.metrics_listen, "HOST:PORT",
+                        "serve Prometheus metrics at http://HOST:PORT/metrics (https with TLS; "
+                        "the exposure rule of --listen applies); off when not given"));
   return line;
 }
 
@@ -101,6 +108,7 @@ absl::StatusOr<ServerConfig> ParseServerConfig(const std::vector<std::string>& a
   if (!outcome.ok()) return outcome.status();
   flags.config.show_help = *outcome == CommandLine::Outcome::kHelp;
   flags.config.shutdown_grace = std::chrono::seconds(flags.shutdown_grace_seconds);
+  flags.config.log_format = flags.log_format == "json" ? LogFormat::kJson : LogFormat::kText;
   return flags.config;
 }
 

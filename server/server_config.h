@@ -7,6 +7,7 @@
 //   --listen HOST:PORT        127.0.0.1:50051
 //   --db PATH                 ./motionq.db
 //   --log-level LEVEL         info (trace debug info warn error off)
+//   --log-format FORMAT       text (text json; server/logging.h)
 //   --max-upload-bytes N      67108864 (64 MiB)
 //   --codebook PATH           the shipped data/default_codebook.pb
 //   --retain-raw on|off       on
@@ -17,6 +18,7 @@
 //   --tls-client-ca PEM       none (no client certificates)
 //   --tokens-file PATH        none (no authentication)
 //   --insecure                off
+//   --metrics-listen HOST:PORT  none (no /metrics endpoint; server/server_metrics.h)
 //
 // Errors are INVALID_ARGUMENT naming the flag or variable. Pure function of its inputs.
 #ifndef MOTIONQ_SERVER_SERVER_CONFIG_H_
@@ -27,6 +29,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "server/logging.h"
 #include "server/server.h"
 #include "util/command_line.h"
 
@@ -35,6 +38,7 @@ namespace motionq::server {
 struct ServerConfig {
   ServerOptions server;
   std::string log_level = "info";
+  LogFormat log_format = LogFormat::kText;
   std::chrono::milliseconds shutdown_grace{10000};
   bool show_help = false;
 };

@@ -53,6 +53,10 @@ int UsageError(CommandContext& context, absl::string_view message);
 // and, with --json, {"error": {"code", "message"}} on `out`; returns ExitCodeFor(status).
 int ReportError(CommandContext& context, absl::string_view what, const absl::Status& status);
 
+// Whether a failure is about the connection or the caller's rights rather than one item, so
+// that the rest of a batch would fail the same way and should not be tried.
+bool StopsBatch(const absl::Status& status);
+
 // The filter flags --label, --subject and the repeatable --tag KEY=VALUE; `whose` completes
 // their help ("only hits").
 struct FilterFlags {
@@ -77,6 +81,9 @@ Command TrainCommand();
 Command StatsCommand();
 Command HealthCommand();
 Command PlotCommand();
+Command BackupCommand();
+Command ExportCommand();
+Command ExportDirCommand();
 
 }  // namespace motionq::cli
 

@@ -1,8 +1,8 @@
 // The motionq CLI's exit codes. Constants and pure functions; thread-safe.
 //
 //   0       success (health: the server is SERVING)
-//   1       the command ran but did not fully succeed: some files of upload-dir failed, or
-//           health found the server not SERVING
+//   1       the command ran but did not fully succeed: some files of upload-dir or clips of
+//           export-dir failed, or health found the server not SERVING
 //   2       usage error: unknown command or flag, missing or malformed argument
 //   10 + c  a call failed with gRPC status code c (local file errors use the same codes,
 //           e.g. a missing file is NOT_FOUND): 11 CANCELLED, 12 UNKNOWN, 13 INVALID_ARGUMENT,

@@ -15,8 +15,9 @@ namespace {
 
 const std::vector<Command>& Commands() {
   static const auto* commands = new std::vector<Command>{
-      UploadCommand(), UploadDirCommand(), GetCommand(),   ListCommand(),  DeleteCommand(),
-      SearchCommand(), PlotCommand(),      TrainCommand(), StatsCommand(), HealthCommand(),
+      UploadCommand(), UploadDirCommand(), GetCommand(),    ListCommand(),      DeleteCommand(),
+      SearchCommand(), PlotCommand(),      ExportCommand(), ExportDirCommand(), TrainCommand(),
+      StatsCommand(),  BackupCommand(),    HealthCommand(),
   };
   return *commands;
 }
@@ -55,6 +56,11 @@ void AddGlobalFlags(CommandLine& line, GlobalFlags* flags) {
 int UsageError(CommandContext& context, absl::string_view message) {
   context.err << context.command_line->UsageError(message);
   return kExitUsage;
+}
+
+bool StopsBatch(const absl::Status& status) {
+  return absl::IsUnavailable(status) || absl::IsUnauthenticated(status) ||
+         absl::IsPermissionDenied(status) || absl::IsUnimplemented(status);
 }
 
 int ReportError(CommandContext& context, absl::string_view what, const absl::Status& status) {

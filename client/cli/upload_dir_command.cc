@@ -13,6 +13,7 @@
 #include "absl/strings/str_split.h"
 #include "client/cli/command.h"
 #include "client/cli/exit_code.h"
+#include "client/cli/labels_file.h"
 #include "client/json_writer.h"
 #include "client/progress_bar.h"
 #include "util/file.h"
@@ -21,36 +22,6 @@ namespace motionq::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct LabelEntry {
-  std::string label;
-  std::string skeleton;  // ASF file name relative to the folder; may be empty
-};
-
-// Lines "CLIP<TAB>LABEL[<TAB>SKELETON]"; blank lines and lines starting with '#' are skipped.
-absl::StatusOr<std::map<std::string, LabelEntry>> ReadLabels(const std::string& path) {
-  absl::StatusOr<std::string> text = ReadFile(path);
-  if (!text.ok()) return text.status();
-  std::map<std::string, LabelEntry> labels;
-  int line_number = 0;
-  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (absl::StripAsciiWhitespace(line).empty() || line.front() == '#') continue;
-    std::vector<std::string> fields = absl::StrSplit(line, '\t');
-    if (fields.size() < 2 || fields.size() > 3 || fields[0].empty()) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "%s:%d: expected CLIP<TAB>LABEL[<TAB>SKELETON], got %d tab-separated fields", path,
-          line_number, fields.size()));
-    }
-    if (!labels.emplace(fields[0], LabelEntry{fields[1], fields.size() == 3 ? fields[2] : ""})
-             .second) {
-      return absl::InvalidArgumentError(
-          absl::StrFormat("%s:%d: clip %s is listed twice", path, line_number, fields[0]));
-    }
-  }
-  return labels;
-}
 
 struct ClipFile {
   fs::path path;
@@ -81,13 +52,6 @@ std::string SubjectOf(const fs::path& clip) {
   return underscore == std::string::npos ? "" : stem.substr(0, underscore);
 }
 
-// A failure that is about the connection rather than one file: the remaining files would fail
-// the same way, so the batch stops.
-bool StopsBatch(const absl::Status& status) {
-  return absl::IsUnavailable(status) || absl::IsUnauthenticated(status) ||
-         absl::IsPermissionDenied(status) || absl::IsUnimplemented(status);
-}
-
 struct Outcome {
   std::string file;
   absl::Status status;
@@ -110,7 +74,7 @@ int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
 
   std::map<std::string, LabelEntry> labels;
   if (!flags.labels.empty()) {
-    absl::StatusOr<std::map<std::string, LabelEntry>> read = ReadLabels(flags.labels);
+    absl::StatusOr<std::map<std::string, LabelEntry>> read = ReadLabelsFile(flags.labels);
     if (!read.ok()) return ReportError(context, "upload-dir", read.status());
     labels = *std::move(read);
   }
@@ -150,14 +114,25 @@ int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
           asf.status().code(), absl::StrCat("no skeleton: ", asf.status().message(),
                                             " (give --asf, or a SKELETON column in --labels)"));
     } else {
+      const LabelEntry* entry = label_it != labels.end() ? &label_it->second : nullptr;
       v1::ClipMetadata metadata;
       metadata.set_name(outcome.file);
       metadata.set_asf_text(*asf);
-      metadata.set_fps(flags.fps);
-      if (label_it != labels.end()) outcome.label = label_it->second.label;
+      metadata.set_fps(entry && entry->fps ? *entry->fps : flags.fps);
+      if (entry) outcome.label = entry->label;
       metadata.set_label(outcome.label);
-      metadata.set_subject(SubjectOf(file.path));
-      for (const v1::Tag& tag : *tags) *metadata.add_tags() = tag;
+      metadata.set_subject(entry && entry->subject ? *entry->subject : SubjectOf(file.path));
+      // --tag annotates every clip; a clip's own tag of the same key replaces it.
+      std::map<std::string, std::string> clip_tags;
+      for (const v1::Tag& tag : *tags) clip_tags[tag.key()] = tag.value();
+      if (entry) {
+        for (const auto& [key, value] : entry->tags) clip_tags[key] = value;
+      }
+      for (const auto& [key, value] : clip_tags) {
+        v1::Tag* tag = metadata.add_tags();
+        tag->set_key(key);
+        tag->set_value(value);
+      }
       absl::StatusOr<v1::UploadClipResponse> response =
           context.client.UploadClip(metadata, file.path.string());
       if (response.ok()) {
@@ -261,26 +236,29 @@ int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
 }  // namespace
 
 Command UploadDirCommand() {
-  return {
-      .name = "upload-dir",
-      .brief = "upload every .amc file of a folder",
-      .usage = "upload-dir DIR [--labels FILE.tsv] [--asf SKELETON.asf] [options]",
-      .summary =
-          "Uploads every .amc file in DIR (not its subfolders), in name order. The skeleton of "
-          "NN_TT.amc is --asf if given, else the SKELETON column of --labels, else NN.asf in "
-          "DIR; the subject is NN. A file that fails is reported and skipped; the exit code is "
-          "1 if any failed. Shows a progress bar on a terminal and one line per file otherwise.",
-      .default_deadline = absl::Seconds(120),
-      .declare = [](CLI::App& app) -> CommandRunner {
-        auto flags = std::make_shared<UploadDirFlags>();
-        AddPositional(app, "DIR", &flags->folder, "the folder")->required();
-        AddText(app, "--labels", &flags->labels, "FILE.tsv",
-                "labels: lines CLIP<TAB>LABEL[<TAB>SKELETON], '#' starts a comment");
-        AddText(app, "--asf", &flags->asf, "FILE", "skeleton for every clip");
-        AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the AMC files");
-        AddTexts(app, "--tag", &flags->tags, "KEY=VALUE", "annotate every clip");
-        return [flags](CommandContext& context) { return RunUploadDir(context, *flags); };
-      }};
+  return {.name = "upload-dir",
+          .brief = "upload every .amc file of a folder",
+          .usage = "upload-dir DIR [--labels FILE.tsv] [--asf SKELETON.asf] [options]",
+          .summary =
+              "Uploads every .amc file in DIR (not its subfolders), in name order. The skeleton of "
+              "NN_TT.amc is --asf if given, else the SKELETON column of --labels, else NN.asf in "
+              "DIR; the subject is the SUBJECT column of --labels, else NN. A file that fails is "
+              "reported and skipped; the exit code is 1 if any failed. Shows a progress bar on a "
+              "terminal and one line per file otherwise. A folder written by export-dir uploads "
+              "with --labels DIR/labels.tsv.",
+          .default_deadline = absl::Seconds(120),
+          .declare = [](CLI::App& app) -> CommandRunner {
+            auto flags = std::make_shared<UploadDirFlags>();
+            AddPositional(app, "DIR", &flags->folder, "the folder")->required();
+            AddText(app, "--labels", &flags->labels, "FILE.tsv",
+                    "labels: lines CLIP<TAB>LABEL[<TAB>SKELETON[<TAB>FPS[<TAB>SUBJECT"
+                    "[<TAB>KEY=VALUE]...]]], '#' starts a comment");
+            AddText(app, "--asf", &flags->asf, "FILE", "skeleton for every clip");
+            AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS",
+                      "frame rate of the AMC files (unless --labels gives one)");
+            AddTexts(app, "--tag", &flags->tags, "KEY=VALUE", "annotate every clip");
+            return [flags](CommandContext& context) { return RunUploadDir(context, *flags); };
+          }};
 }
 
 }  // namespace motionq::cli

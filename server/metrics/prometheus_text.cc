@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 
 #include "absl/strings/str_cat.h"
 
@@ -27,12 +26,10 @@ void AppendEscaped(std::string& out, absl::string_view text, bool quote) {
 std::string FormatDouble(double value) {
   if (std::isnan(value)) return "NaN";
   if (std::isinf(value)) return value > 0 ? "+Inf" : "-Inf";
-  if (value == std::floor(value) && std::abs(value) < 1e15) {
-    return absl::StrCat(static_cast<std::int64_t>(value));
-  }
+  // The shortest text that reads back as the same double: "0.05", not "0.050000000000000003".
   char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
 }
 
 absl::string_view TypeName(PrometheusText::Type type) {

@@ -426,8 +426,9 @@ TEST_F(CliMutationTest, TrainFitsANewCodebookAndStatsShowsIt) {
 
 // No server needed.
 TEST(CliUsageTest, HelpTextsMatchTheGoldenFiles) {
-  for (const std::string command : {"upload", "upload-dir", "get", "list", "delete", "search",
-                                    "plot", "train", "stats", "health"}) {
+  for (const std::string command :
+       {"upload", "upload-dir", "get", "list", "delete", "search", "plot", "export", "export-dir",
+        "train", "stats", "backup", "health"}) {
     const CliResult result = RunCli({command, "--help"});
     EXPECT_EQ(result.exit_code, 0) << command;
     EXPECT_EQ(result.out.rfind("Usage: motionq " + command, 0), 0u) << result.out;
@@ -457,6 +458,12 @@ TEST(CliUsageTest, BadArgumentsPrintUsageAndExitTwo) {
       {"upload", "--asf", "a", "--amc", "b", "--fps", "fast"},
       {"upload-dir"},
       {"plot", "1"},
+      {"export", "1"},
+      {"export", "--out", "x.amc"},
+      {"export", "zero", "--out", "x.amc"},
+      {"export-dir"},
+      {"export-dir", "out", "--tag", "novalue"},
+      {"backup"},
       {"health", "--deadline", "0"},
       {"stats", "--server"},
   };

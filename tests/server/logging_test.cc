@@ -50,13 +50,6 @@ nlohmann::json ParseLine(const std::string& line) {
   return object;
 }
 
-TEST(LoggingTest, FormatNames) {
-  EXPECT_EQ(*ParseLogFormat("text"), LogFormat::kText);
-  EXPECT_EQ(*ParseLogFormat("json"), LogFormat::kJson);
-  EXPECT_EQ(ParseLogFormat("JSON").status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(ParseLogFormat("xml").status().message(), HasSubstr("expected text or json"));
-}
-
 TEST(LoggingTest, JsonLinesAreOneObjectEachWithEscapedMessages) {
   CapturedLog log(LogFormat::kJson);
   spdlog::info("quote \" backslash \\ newline \n tab \t bell \x07 done");

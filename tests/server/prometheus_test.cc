@@ -28,8 +28,8 @@
 // Last: through <resolv.h> it defines the macro _res, which Eigen's headers use as a name.
 #include <httplib.h>
 
-#ifndef MOTIONQ_PROMETHEUS
-#error "MOTIONQ_PROMETHEUS must name the prometheus binary (or be empty when none was found)"
+#if !defined(MOTIONQ_PROMETHEUS) || !defined(MOTIONQ_PROMTOOL)
+#error "MOTIONQ_PROMETHEUS and MOTIONQ_PROMTOOL must name the binaries (empty when not found)"
 #endif
 
 namespace motionq::server::testing {
@@ -113,6 +113,49 @@ double Query(httplib::Client& client, const std::string& expression) {
   const nlohmann::json& result = body["data"]["result"];
   if (!result.is_array() || result.size() != 1) return -1;
   return std::stod(result[0]["value"][1].get<std::string>());
+}
+
+// Runs `promtool ARGS < input` and returns its exit status; `output` gets what it printed.
+int RunPromtool(const std::string& args, const std::filesystem::path& input, std::string* output) {
+  const std::filesystem::path printed =
+      std::filesystem::temp_directory_path() / absl::StrCat("promtool-", ::getpid(), ".out");
+  const int status = std::system(absl::StrCat("'", MOTIONQ_PROMTOOL, "' ", args, " < '",
+                                              input.string(), "' > '", printed.string(), "' 2>&1")
+                                     .c_str());
+  std::ifstream in(printed);
+  std::ostringstream text;
+  text << in.rdbuf();
+  *output = text.str();
+  std::filesystem::remove(printed);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(PrometheusTest, PromtoolFindsNothingToCorrectInTheMetricsOrTheSampleConfig) {
+  ASSERT_NE(std::string(MOTIONQ_PROMTOOL), "")
+      << "promtool (Debian's prometheus package) was not found: run scripts/install-deps.sh";
+  spdlog::set_level(spdlog::level::warn);
+  TempDir dir;
+  ServerOptions options = TestServerOptions((dir.path() / "motionq.db").string());
+  options.metrics_listen = "127.0.0.1:0";
+  TestServer server(options);
+  v1::ClipMetadata metadata;
+  metadata.set_name("07_01.amc");
+  metadata.set_asf_text(ReadTestData("07.asf"));
+  v1::UploadClipResponse uploaded;
+  ASSERT_TRUE(UploadClip(server.ingest(), metadata, ReadTestData("07_01.amc"), &uploaded).ok());
+  const std::string url = server.server().metrics_url();
+  httplib::Client client(url.substr(0, url.rfind('/')));
+  auto page = client.Get("/metrics");
+  ASSERT_TRUE(page && page->status == 200);
+  const std::filesystem::path page_file = dir.path() / "metrics.txt";
+  std::ofstream(page_file) << page->body;
+  std::string output;
+  // The linter of the exposition format and of Prometheus's naming conventions.
+  EXPECT_EQ(RunPromtool("check metrics", page_file, &output), 0) << output;
+  EXPECT_EQ(output, "");
+  const std::filesystem::path config =
+      std::filesystem::path(MOTIONQ_SOURCE_DIR) / "docker" / "prometheus.yml";
+  EXPECT_EQ(RunPromtool("check config " + config.string(), "/dev/null", &output), 0) << output;
 }
 
 TEST(PrometheusTest, CountsReadBackThroughPrometheusEqualTheCallsMade) {

@@ -25,6 +25,22 @@ TEST(ServerConfigTest, Defaults) {
   EXPECT_EQ(config->server.engine.default_codebook_path, DefaultCodebookPath());
   EXPECT_TRUE(config->server.engine.retain_raw_amc);
   EXPECT_EQ(config->log_level, "info");
+  EXPECT_EQ(config->log_format, LogFormat::kText);
+  EXPECT_EQ(config->server.metrics_listen, "");
+}
+
+TEST(ServerConfigTest, MetricsAddressAndLogFormat) {
+  auto config = Parse({"--metrics-listen", "127.0.0.1:9464", "--log-format=json"});
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_EQ(config->server.metrics_listen, "127.0.0.1:9464");
+  EXPECT_EQ(config->log_format, LogFormat::kJson);
+  config = Parse({}, {{"MOTIONQ_METRICS_LISTEN", "0.0.0.0:9464"}, {"MOTIONQ_LOG_FORMAT", "json"}});
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_EQ(config->server.metrics_listen, "0.0.0.0:9464");
+  EXPECT_EQ(config->log_format, LogFormat::kJson);
+  auto bad = Parse({"--log-format", "xml"});
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("--log-format"), std::string::npos) << bad.status();
 }
 
 TEST(ServerConfigTest, FlagsOverrideEnvironment) {
@@ -74,7 +90,7 @@ TEST(ServerConfigTest, HelpNamesEveryFlagWithItsVariable) {
   for (const char* flag :
        {"--listen", "--db", "--log-level", "--max-upload-bytes", "--codebook", "--retain-raw",
         "--shutdown-grace-seconds", "--max-concurrent-uploads", "--tls-cert", "--tls-key",
-        "--tls-client-ca", "--tokens-file", "--insecure"}) {
+        "--tls-client-ca", "--tokens-file", "--insecure", "--log-format", "--metrics-listen"}) {
     EXPECT_NE(help.find(flag), std::string::npos) << flag;
   }
   EXPECT_NE(help.find("MOTIONQ_SHUTDOWN_GRACE_SECONDS"), std::string::npos) << help;
