@@ -20,6 +20,7 @@
 #include "client/cli/proto_text.h"
 #include "client/json_writer.h"
 #include "util/file.h"
+#include "util/file.h"
 
 namespace motionq::cli {
 namespace {
