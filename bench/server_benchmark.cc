@@ -23,6 +23,16 @@
 //               server time from the server's own per-RPC log line, and client round trip;
 //               median of 5 uploads.
 //   memory      VmRSS and VmHWM of this process (server, index, clients) with every clip loaded.
+//   metrics     the cost of --metrics-listen: a second server over the same database with the
+//               /metrics endpoint and its per-call interceptor, the two taking turns: process
+//               CPU per call of echo and histogram-only SearchById on one client thread in
+//               blocks of 100 calls (--latency-calls / 50 blocks each), and at 8 threads in
+//               rounds of 0.25 s; on minus off per pair, as median and mean, and as a ratio.
+//   backup      Backup of the whole database while 2 client threads search (default mode):
+//               time to the copy and to the last byte, and the searches' p50 / p99 during it
+//               beside the same load just before.
+//   export      ExportClip of a 40,000-frame clip over loopback: MB/s received (bytes dropped)
+//               and MB/s into a verified file on --db-dir (motionq export's path).
 #include <grpcpp/client_context.h>
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
@@ -34,6 +44,7 @@
 #include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -49,6 +60,8 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
+#include "client/motionq_client.h"
 #include "core/asf_reader.h"
 #include "core/quantization.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -154,6 +167,27 @@ void Populate(engine::MotionEngine& engine, int clips, const std::string& asf) {
 }
 
 using Call = std::function<bool(std::mt19937&)>;
+
+// grpc.health.v1 Check: the echo every figure stands beside.
+Call EchoCall(grpc::health::v1::Health::Stub& health) {
+  return [&health](std::mt19937&) {
+    grpc::ClientContext context;
+    grpc::health::v1::HealthCheckResponse response;
+    return health.Check(&context, grpc::health::v1::HealthCheckRequest(), &response).ok();
+  };
+}
+
+// SearchById of a random stored clip (ids 1..clip_count), top 10.
+Call SearchCall(v1::QueryService::Stub& query, std::int64_t clip_count, v1::Rerank rerank) {
+  return [&query, clip_count, rerank](std::mt19937& random) {
+    grpc::ClientContext context;
+    v1::SearchByIdRequest request;
+    request.set_clip_id(std::uniform_int_distribution<std::int64_t>(1, clip_count)(random));
+    request.mutable_options()->set_rerank(rerank);
+    v1::SearchResponse response;
+    return query.SearchById(&context, request, &response).ok() && response.hits_size() == 10;
+  };
+}
 
 struct Latency {
   double p50_us = 0;
@@ -269,6 +303,230 @@ long ProcStatusKb(const char* field) {
   return -1;
 }
 
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+double Percentile(std::vector<double> values, double fraction) {
+  std::sort(values.begin(), values.end());
+  return values[std::min(values.size() - 1, static_cast<std::size_t>(fraction * values.size()))];
+}
+
+// Process CPU per call of `calls` sequential calls on one thread.
+double SequentialCpuPerCall(const Call& call, std::mt19937& random, int calls) {
+  const double start = ProcessCpuSeconds();
+  for (int i = 0; i < calls; ++i) {
+    if (!call(random)) {
+      std::fprintf(stderr, "call failed\n");
+      std::exit(1);
+    }
+  }
+  return (ProcessCpuSeconds() - start) * 1e6 / calls;
+}
+
+// Median, and mean with its 95% confidence half-width, of paired differences.
+void PrintDifferences(const std::string& label, const std::vector<double>& off,
+                      const std::vector<double>& on) {
+  std::vector<double> differences;
+  double sum = 0;
+  for (std::size_t i = 0; i < off.size(); ++i) {
+    differences.push_back(on[i] - off[i]);
+    sum += on[i] - off[i];
+  }
+  const double mean = sum / differences.size();
+  double squares = 0;
+  for (double d : differences) squares += (d - mean) * (d - mean);
+  const double half_width =
+      1.96 * std::sqrt(squares / (differences.size() - 1) / differences.size());
+  std::printf("%-48s %9.1f %9.1f %9.2f %9.2f +- %.2f %7.3f\n", label.c_str(), Median(off),
+              Median(on), Median(differences), mean, half_width, Median(on) / Median(off));
+}
+
+// What the metrics interceptor and endpoint cost per call: the same kinds of call against a
+// server without metrics (`off`) and one with them (`on`), taking turns in short blocks (the
+// order alternating too) so that both see the same spells of this shared machine; the
+// difference is taken block by block.
+void MeasureMetricsCost(const std::vector<std::pair<std::string, std::pair<Call, Call>>>& kinds,
+                        int blocks, int calls_per_block, int rounds, double seconds_per_round) {
+  std::printf(
+      "\nmetrics on vs off: a second server over the same database with --metrics-listen; "
+      "process CPU per call in us (server and client threads); on - off per pair of blocks\n");
+  std::printf("%-48s %9s %9s %9s %19s %7s\n", "call", "off", "on", "median", "mean +- 95%",
+              "on/off");
+  for (const auto& [name, pair] : kinds) {
+    const auto& [off, on] = pair;
+    std::vector<double> sequential[2], threaded[2];
+    std::mt19937 random(7);
+    for (int block = 0; block < blocks; ++block) {
+      for (int turn = 0; turn < 2; ++turn) {
+        const int metrics = (block + turn) % 2;
+        sequential[metrics].push_back(
+            SequentialCpuPerCall(metrics ? on : off, random, calls_per_block));
+      }
+    }
+    for (int round = 0; round < rounds; ++round) {
+      for (int turn = 0; turn < 2; ++turn) {
+        const int metrics = (round + turn) % 2;
+        threaded[metrics].push_back(
+            MeasureThroughput(metrics ? on : off, 8, seconds_per_round).cpu_us_per_call);
+      }
+    }
+    PrintDifferences(absl::StrCat(name, ", 1 thread, ", blocks, " x ", calls_per_block),
+                     sequential[0], sequential[1]);
+    PrintDifferences(absl::StrCat(name, ", 8 threads, ", rounds, " rounds"), threaded[0],
+                     threaded[1]);
+  }
+}
+
+// Latencies (microseconds) of `threads` threads calling `call` until `stop`.
+std::vector<double> LatenciesUntil(const Call& call, int threads, const std::atomic<bool>& stop) {
+  std::vector<std::vector<double>> per_thread(threads);
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t) {
+    workers.emplace_back([&, t] {
+      std::mt19937 random(300 + t);
+      while (!stop) {
+        const auto start = Clock::now();
+        if (!call(random)) {
+          std::fprintf(stderr, "a search failed\n");
+          std::exit(1);
+        }
+        per_thread[t].push_back(
+            std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+      }
+    });
+  }
+  for (std::thread& worker : workers) worker.join();
+  std::vector<double> all;
+  for (const std::vector<double>& latencies : per_thread) {
+    all.insert(all.end(), latencies.begin(), latencies.end());
+  }
+  return all;
+}
+
+// A backup streamed to a file while searches go on, beside the same searches just before.
+void MeasureBackupWhileServing(v1::AdminService::Stub& admin, const Call& search,
+                               const std::filesystem::path& file, std::int64_t clips) {
+  constexpr int kThreads = 2;
+  std::atomic<bool> stop{false};
+  std::thread timer([&stop] {
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    stop = true;
+  });
+  const std::vector<double> before = LatenciesUntil(search, kThreads, stop);
+  timer.join();
+
+  stop = false;
+  std::vector<double> during;
+  std::thread searching([&] { during = LatenciesUntil(search, kThreads, stop); });
+  grpc::ClientContext context;
+  const auto start = Clock::now();
+  auto reader = admin.Backup(&context, v1::BackupRequest());
+  v1::BackupResponse message;
+  std::ofstream out(file, std::ios::binary);
+  double copy_seconds = 0;
+  std::uint64_t bytes = 0, expected = 0, copied_clips = 0;
+  while (reader->Read(&message)) {
+    if (message.has_header()) {
+      copy_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      expected = message.header().size_bytes();
+      copied_clips = message.header().clip_count();
+    } else if (message.payload_case() == v1::BackupResponse::kChunk) {
+      out.write(message.chunk().data(), static_cast<std::streamsize>(message.chunk().size()));
+      bytes += message.chunk().size();
+    }
+  }
+  const grpc::Status status = reader->Finish();
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  stop = true;
+  searching.join();
+  out.close();
+  std::filesystem::remove(file);
+  if (!status.ok() || bytes != expected || copied_clips != static_cast<std::uint64_t>(clips)) {
+    std::fprintf(stderr, "backup failed: %s (%llu of %llu bytes, %llu clips)\n",
+                 status.error_message().c_str(), static_cast<unsigned long long>(bytes),
+                 static_cast<unsigned long long>(expected),
+                 static_cast<unsigned long long>(copied_clips));
+    std::exit(1);
+  }
+  std::printf(
+      "\nBackup of %lld clips while %d threads search (default mode), copy streamed to a file "
+      "on the --db-dir\n",
+      static_cast<long long>(clips), kThreads);
+  std::printf("  %.1f MB in %.2f s (copy ready after %.2f s, %.0f MB/s overall)\n", bytes / 1e6,
+              seconds, copy_seconds, bytes / 1e6 / seconds);
+  std::printf("  searches before: %zu calls, p50 %.0f us, p99 %.0f us\n", before.size(),
+              Percentile(before, 0.5), Percentile(before, 0.99));
+  std::printf("  searches during: %zu calls, p50 %.0f us, p99 %.0f us\n", during.size(),
+              Percentile(during, 0.5), Percentile(during, 0.99));
+}
+
+// Streams `amc` as an upload of `name`; exits on failure.
+v1::UploadClipResponse UploadOrExit(v1::IngestService::Stub& ingest, const std::string& name,
+                                    const std::string& asf, const std::string& amc) {
+  grpc::ClientContext context;
+  v1::UploadClipResponse response;
+  auto writer = ingest.UploadClip(&context, &response);
+  v1::UploadClipRequest request;
+  request.mutable_metadata()->set_name(name);
+  request.mutable_metadata()->set_asf_text(asf);
+  writer->Write(request);
+  constexpr std::size_t kChunk = 1 << 20;
+  for (std::size_t at = 0; at < amc.size(); at += kChunk) {
+    request.set_amc_chunk(amc.substr(at, kChunk));
+    writer->Write(request);
+  }
+  writer->WritesDone();
+  const grpc::Status status = writer->Finish();
+  if (!status.ok()) {
+    std::fprintf(stderr, "upload failed: %s\n", status.error_message().c_str());
+    std::exit(1);
+  }
+  return response;
+}
+
+// Export throughput over loopback: the bytes dropped as they arrive, and written to a file
+// through the client library (SHA-256, fsync, rename).
+void MeasureExport(v1::IngestService::Stub& ingest, client::Client& client, std::int64_t clip_id,
+                   std::size_t size, const std::filesystem::path& file, int repeats) {
+  std::vector<double> dropped, written, cpu;
+  for (int i = 0; i < repeats; ++i) {
+    grpc::ClientContext context;
+    v1::ExportClipRequest request;
+    request.set_clip_id(clip_id);
+    const double cpu_start = ProcessCpuSeconds();
+    const auto start = Clock::now();
+    auto reader = ingest.ExportClip(&context, request);
+    v1::ExportClipResponse message;
+    std::size_t bytes = 0;
+    while (reader->Read(&message)) bytes += message.chunk().size();
+    const grpc::Status status = reader->Finish();
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    if (!status.ok() || bytes != size) {
+      std::fprintf(stderr, "export failed: %s\n", status.error_message().c_str());
+      std::exit(1);
+    }
+    dropped.push_back(size / 1e6 / seconds);
+    cpu.push_back((ProcessCpuSeconds() - cpu_start) / (size / 1e6) * 1e3);
+
+    const auto file_start = Clock::now();
+    Check(client.ExportClip(clip_id, v1::CLIP_FORMAT_UNSPECIFIED, file.string()).status(),
+          "ExportClip to a file");
+    written.push_back(size / 1e6 /
+                      std::chrono::duration<double>(Clock::now() - file_start).count());
+  }
+  std::filesystem::remove(file);
+  std::printf("\nExportClip of a %.1f MB clip over loopback (%d times, 1 MiB chunks)\n", size / 1e6,
+              repeats);
+  std::printf("  received and dropped: median %.0f MB/s (min %.0f, max %.0f), %.2f ms CPU per MB\n",
+              Median(dropped), *std::min_element(dropped.begin(), dropped.end()),
+              *std::max_element(dropped.begin(), dropped.end()), Median(cpu));
+  std::printf("  into a verified file on the --db-dir: median %.0f MB/s (min %.0f, max %.0f)\n",
+              Median(written), *std::min_element(written.begin(), written.end()),
+              *std::max_element(written.begin(), written.end()));
+}
+
 int Run(const Flags& flags) {
   TuneProcessForServing();  // as motionq-server does
   const std::string data = MOTIONQ_TEST_DATA_DIR;
@@ -298,21 +556,8 @@ int Run(const Flags& flags) {
   auto ingest = v1::IngestService::NewStub(channel);
   const std::int64_t clip_count = static_cast<std::int64_t>((*server)->engine().index().size());
 
-  const Call echo = [&](std::mt19937&) {
-    grpc::ClientContext context;
-    grpc::health::v1::HealthCheckResponse response;
-    return health->Check(&context, grpc::health::v1::HealthCheckRequest(), &response).ok();
-  };
-  const auto search = [&](v1::Rerank rerank) -> Call {
-    return [&, rerank](std::mt19937& random) {
-      grpc::ClientContext context;
-      v1::SearchByIdRequest request;
-      request.set_clip_id(std::uniform_int_distribution<std::int64_t>(1, clip_count)(random));
-      request.mutable_options()->set_rerank(rerank);
-      v1::SearchResponse response;
-      return query->SearchById(&context, request, &response).ok() && response.hits_size() == 10;
-    };
-  };
+  const Call echo = EchoCall(*health);
+  const auto search = [&](v1::Rerank rerank) { return SearchCall(*query, clip_count, rerank); };
   const std::vector<std::pair<std::string, Call>> calls = {
       {"echo (health Check)", echo},
       {"SearchById, histogram only (RERANK_NONE)", search(v1::RERANK_NONE)},
@@ -355,24 +600,20 @@ int Run(const Flags& flags) {
       cpu[kind].push_back(at_eight.cpu_us_per_call);
     }
   }
-  const auto median = [](std::vector<double> values) {
-    std::sort(values.begin(), values.end());
-    return values[values.size() / 2];
-  };
   std::printf(
       "\nover gRPC, loopback (latency in %d blocks per kind; throughput: median of %d rounds)\n",
       rounds, rounds);
   std::printf("%-52s %9s %9s %12s %12s %12s\n", "call", "p50 us", "p99 us", "4 thr /s", "8 thr /s",
               "cpu us/call");
   for (std::size_t kind = 0; kind < calls.size(); ++kind) {
-    const double four_median = median(four[kind]), eight_median = median(eight[kind]);
+    const double four_median = Median(four[kind]), eight_median = Median(eight[kind]);
     std::printf("%-52s %9.0f %9.0f %12.0f %12.0f %12.0f", calls[kind].first.c_str(),
                 latencies[kind].p50_us, latencies[kind].p99_us, four_median, eight_median,
-                median(cpu[kind]));
+                Median(cpu[kind]));
     if (kind > 0) {
       std::printf("   (p50 echo + %.0f us; %.0f%% / %.0f%% of echo)",
-                  latencies[kind].p50_us - latencies[0].p50_us, 100 * four_median / median(four[0]),
-                  100 * eight_median / median(eight[0]));
+                  latencies[kind].p50_us - latencies[0].p50_us, 100 * four_median / Median(four[0]),
+                  100 * eight_median / Median(eight[0]));
     }
     std::printf("\n");
   }
@@ -385,24 +626,12 @@ int Run(const Flags& flags) {
   const std::regex logged("UploadClip code=OK latency_us=([0-9]+)");
   for (int i = 0; i < 5; ++i) {
     server_log.str("");
-    grpc::ClientContext context;
-    v1::UploadClipResponse response;
     const auto start = Clock::now();
-    auto writer = ingest->UploadClip(&context, &response);
-    v1::UploadClipRequest request;
-    request.mutable_metadata()->set_name("looped_" + std::to_string(i));
-    request.mutable_metadata()->set_asf_text(asf);
-    writer->Write(request);
-    constexpr std::size_t kChunk = 1 << 20;
-    for (std::size_t at = 0; at < big.size(); at += kChunk) {
-      request.set_amc_chunk(big.substr(at, kChunk));
-      writer->Write(request);
-    }
-    writer->WritesDone();
-    const grpc::Status status = writer->Finish();
+    const v1::UploadClipResponse response =
+        UploadOrExit(*ingest, "looped_" + std::to_string(i), asf, big);
     client_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-    if (!status.ok() || response.frame_count() != 10000) {
-      std::fprintf(stderr, "upload failed: %s\n", status.error_message().c_str());
+    if (response.frame_count() != 10000) {
+      std::fprintf(stderr, "upload read %u frames, expected 10000\n", response.frame_count());
       return 1;
     }
     std::smatch match;
@@ -425,6 +654,33 @@ int Run(const Flags& flags) {
       "process)\n",
       static_cast<long long>((*server)->engine().index().size()), ProcStatusKb("VmRSS:") / 1024.0,
       ProcStatusKb("VmHWM:") / 1024.0);
+
+  // Operations: metrics on vs off, backup while serving, export.
+  ServerOptions with_metrics = options;
+  with_metrics.metrics_listen = "127.0.0.1:0";
+  auto metered = MotionqServer::Start(with_metrics);
+  Check(metered.status(), "Start with metrics");
+  auto metered_channel =
+      grpc::CreateChannel((*metered)->address(), grpc::InsecureChannelCredentials());
+  auto metered_health = grpc::health::v1::Health::NewStub(metered_channel);
+  auto metered_query = v1::QueryService::NewStub(metered_channel);
+  MeasureMetricsCost(
+      {{"echo (health Check)", {echo, EchoCall(*metered_health)}},
+       {"SearchById, histogram only",
+        {search(v1::RERANK_NONE), SearchCall(*metered_query, clip_count, v1::RERANK_NONE)}}},
+      /*blocks=*/std::max(20, flags.latency_calls / 50), /*calls_per_block=*/100,
+      /*rounds=*/std::max(10, 4 * rounds), /*seconds_per_round=*/0.25);
+  (*metered)->Shutdown(std::chrono::seconds(1));
+  (*metered)->Wait();
+  metered->reset();
+
+  auto admin = v1::AdminService::NewStub(channel);
+  MeasureBackupWhileServing(*admin, search(v1::RERANK_UNSPECIFIED), dir / "backup.db",
+                            clip_count + 5);
+  const std::string export_clip = LoopedClip(ReadFileOrExit(data + "/07_01.amc"), 40000);
+  const v1::UploadClipResponse exported = UploadOrExit(*ingest, "export_40k", asf, export_clip);
+  client::Client client(channel);
+  MeasureExport(*ingest, client, exported.clip_id(), export_clip.size(), dir / "export.amc", 10);
 
   (*server)->Shutdown(std::chrono::seconds(1));
   (*server)->Wait();

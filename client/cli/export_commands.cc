@@ -20,7 +20,6 @@
 #include "client/cli/proto_text.h"
 #include "client/json_writer.h"
 #include "util/file.h"
-#include "util/file.h"
 
 namespace motionq::cli {
 namespace {
@@ -131,6 +130,17 @@ std::string FileNameFor(const v1::ClipSummary& clip, std::set<std::string>& take
   return name;
 }
 
+// Writes `text` to `path`, readable by its owner only, as the downloaded clips are.
+absl::Status WritePrivateFile(const fs::path& path, absl::string_view text) {
+  if (absl::Status written = WriteFile(path.string(), text); !written.ok()) return written;
+  std::error_code error;
+  fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write, error);
+  if (error) {
+    return absl::ErrnoToStatus(error.value(), absl::StrCat("cannot restrict ", path.string()));
+  }
+  return absl::OkStatus();
+}
+
 struct ExportDirFlags {
   std::string folder;
   FilterFlags filter;
@@ -143,10 +153,12 @@ struct Exported {
   uint64_t bytes = 0;
 };
 
+// Creates `folder` (mode 0700: what goes in is patient data) unless it exists and is empty.
 absl::Status CheckEmptyOrAbsent(const fs::path& folder) {
   std::error_code error;
   if (!fs::exists(folder, error)) {
     fs::create_directories(folder, error);
+    if (!error) fs::permissions(folder, fs::perms::owner_all, error);
     if (error) {
       return absl::ErrnoToStatus(error.value(), absl::StrCat("cannot create ", folder.string()));
     }
@@ -213,7 +225,7 @@ int RunExportDir(CommandContext& context, const ExportDirFlags& flags) {
         absl::StatusOr<v1::GetSkeletonResponse> asf =
             context.client.GetSkeleton(clip.skeleton_id());
         skeleton->second =
-            asf.ok() ? WriteFile((folder / skeleton_file).string(), asf->asf_text()) : asf.status();
+            asf.ok() ? WritePrivateFile(folder / skeleton_file, asf->asf_text()) : asf.status();
       }
       outcome.status = skeleton->second;
     }
@@ -241,8 +253,7 @@ int RunExportDir(CommandContext& context, const ExportDirFlags& flags) {
       }
     }
   }
-  if (absl::Status written = WriteFile((folder / kLabelsFileName).string(), labels);
-      !written.ok()) {
+  if (absl::Status written = WritePrivateFile(folder / kLabelsFileName, labels); !written.ok()) {
     return ReportError(context, "export-dir", written);
   }
 

@@ -111,6 +111,13 @@ TEST_F(ExportCliTest, ExportDirThenUploadDirStoresTheSameClipsElsewhere) {
   for (const char* name : {"07_01.amc", "09_01.amc", "131_07.amc", "141_01.amc", "16_35.amc"}) {
     EXPECT_EQ(ReadFile(out / name), ReadFile(TestDataPath(name))) << name;
   }
+  // Patient data: the folder and every file in it are the owner's only.
+  using std::filesystem::perms;
+  EXPECT_EQ(std::filesystem::status(out).permissions() & perms::all, perms::owner_all);
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    EXPECT_EQ(entry.status().permissions() & perms::all, perms::owner_read | perms::owner_write)
+        << entry.path();
+  }
   EXPECT_TRUE(std::filesystem::exists(out / "labels.tsv"));
 
   ServerProcess other(dir_.path() / "b.db");
