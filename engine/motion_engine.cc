@@ -592,7 +592,6 @@ absl::StatusOr<storage::SkeletonRecord> MotionEngine::GetSkeleton(std::int64_t s
 
 absl::StatusOr<ClipExport> MotionEngine::ExportClip(std::int64_t clip_id, ClipFormat format) {
   MOTIONQ_ASSIGN_OR_RETURN(ClipDetails clip, GetClip(clip_id, /*with_runs=*/false));
-  // Every stored clip is AMC, so both formats mean its own bytes.
   if (!clip.record.has_raw_amc) {
     return absl::FailedPreconditionError(
         absl::StrCat("clip ", clip_id,

@@ -7,8 +7,8 @@
 // then StoreClip quantizes it and writes it in one storage transaction and updates the index
 // after the commit. Writes (StoreClip, DeleteClip, RegisterSkeleton, codebook switches) are
 // serialised by one writer mutex held across "database write + index update", so the index
-// changes in the same order as the database. Reads (searches, GetClip, ListClips, GetStats) take
-// no writer lock and run concurrently with everything.
+// changes in the same order as the database. Reads (searches, GetClip, ListClips, GetStats,
+// ExportClip, Backup) take no writer lock and run concurrently with everything.
 //
 // Error codes: INVALID_ARGUMENT (bad skeleton, clip or request; the reader's "<name>:<line>:
 // reason" message is kept), FAILED_PRECONDITION (unknown skeleton id; too little data to train),
@@ -247,7 +247,7 @@ class MotionEngine {
   // The stored skeleton (its ASF text as registered). NOT_FOUND for an unknown id.
   absl::StatusOr<storage::SkeletonRecord> GetSkeleton(std::int64_t skeleton_id);
   // NOT_FOUND for an unknown clip; FAILED_PRECONDITION when the clip was stored without its
-  // bytes (retain_raw_amc off); INVALID_ARGUMENT for a format the clip cannot be returned in.
+  // bytes (retain_raw_amc off). Every stored clip is AMC, so both formats give its own bytes.
   absl::StatusOr<ClipExport> ExportClip(std::int64_t clip_id, ClipFormat format);
   // A consistent copy of the database taken while everything else goes on (MotionStore::
   // Snapshot; no writer lock is held). `keep_going` may stop it between steps.

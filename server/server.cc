@@ -87,7 +87,15 @@ absl::StatusOr<std::unique_ptr<MotionqServer>> MotionqServer::Start(const Server
     }
   }
   spdlog::info("listening on {}", server->address());
-  if (server->metrics_endpoint_) spdlog::info("metrics on {}", server->metrics_endpoint_->url());
+  if (server->metrics_endpoint_) {
+    spdlog::info("metrics on {}", server->metrics_endpoint_->url());
+    const bool tls = options.security.tls.enabled();
+    const bool tokens = server->security_->tokens() != nullptr;
+    if (!IsLoopbackAddress(options.metrics_listen) && !(tls && tokens)) {
+      spdlog::warn("--insecure: serving metrics on {} without {}", options.metrics_listen,
+                   !tls && !tokens ? "TLS and tokens" : (!tls ? "TLS" : "tokens"));
+    }
+  }
   spdlog::info("security: {}; at most {} uploads at once", server->security_->description(),
                options.max_concurrent_uploads);
   for (const std::string& warning : server->security_->warnings()) spdlog::warn("{}", warning);
