@@ -1,6 +1,7 @@
 #include "tools/classification_report.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -94,49 +95,34 @@ std::string FormatTable(const MultiRunReport& report, const std::string& title,
 
 namespace {
 
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      absl::StrAppendFormat(&out, "\\u%04x", c);
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+// Figures to six decimals, as the table prints four: a file of figures stays readable.
+double Rounded(double value) { return std::round(value * 1e6) / 1e6; }
+
+nlohmann::ordered_json AveragesJson(const ClassificationReport& run) {
+  return {{"average_precision", Rounded(run.average_precision)},
+          {"average_recall", Rounded(run.average_recall)},
+          {"accuracy", Rounded(run.accuracy)}};
 }
 
 }  // namespace
 
-std::string FormatJson(const MultiRunReport& report, const std::string& configuration_json) {
-  const ClassificationReport& m = report.mean;
-  std::string out = absl::StrFormat(
-      "{\n  \"average_precision\": %.6f,\n  \"average_recall\": %.6f,\n  \"accuracy\": %.6f,\n"
-      "  \"runs\": %d,\n  \"spread\": {\"average_precision\": %.6f, \"average_recall\": %.6f, "
-      "\"accuracy\": %.6f},\n  \"configuration\": %s,\n  \"categories\": [\n",
-      m.average_precision, m.average_recall, m.accuracy, static_cast<int>(report.runs.size()),
-      report.precision_spread, report.recall_spread, report.accuracy_spread, configuration_json);
-  for (size_t c = 0; c < m.categories.size(); ++c) {
-    absl::StrAppendFormat(&out,
-                          "    {\"name\": %s, \"clips\": %d, \"precision\": %.6f, "
-                          "\"recall\": %.6f}%s\n",
-                          JsonString(m.categories[c].name), m.categories[c].clips,
-                          m.categories[c].precision, m.categories[c].recall,
-                          c + 1 < m.categories.size() ? "," : "");
+std::string FormatJson(const MultiRunReport& report, const nlohmann::ordered_json& configuration) {
+  nlohmann::ordered_json json = AveragesJson(report.mean);
+  json["runs"] = report.runs.size();
+  json["spread"] = {{"average_precision", Rounded(report.precision_spread)},
+                    {"average_recall", Rounded(report.recall_spread)},
+                    {"accuracy", Rounded(report.accuracy_spread)}};
+  json["configuration"] = configuration;
+  json["categories"] = nlohmann::ordered_json::array();
+  for (const CategoryScore& category : report.mean.categories) {
+    json["categories"].push_back({{"name", category.name},
+                                  {"clips", category.clips},
+                                  {"precision", Rounded(category.precision)},
+                                  {"recall", Rounded(category.recall)}});
   }
-  out += "  ],\n  \"per_seed\": [";
-  for (size_t r = 0; r < report.runs.size(); ++r) {
-    absl::StrAppendFormat(&out,
-                          "%s{\"average_precision\": %.6f, \"average_recall\": %.6f, "
-                          "\"accuracy\": %.6f}",
-                          r ? ", " : "", report.runs[r].average_precision,
-                          report.runs[r].average_recall, report.runs[r].accuracy);
-  }
-  out += "]\n}\n";
-  return out;
+  json["per_seed"] = nlohmann::ordered_json::array();
+  for (const ClassificationReport& run : report.runs) json["per_seed"].push_back(AveragesJson(run));
+  return json.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace motionq::tools

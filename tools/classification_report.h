@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "nlohmann/json.hpp"
+
 namespace motionq::tools {
 
 struct CategoryScore {
@@ -40,8 +42,9 @@ MultiRunReport Combine(std::vector<ClassificationReport> runs);
 // The Table 1 layout, plus per-run lines when there are several runs.
 std::string FormatTable(const MultiRunReport& report, const std::string& title,
                         const std::vector<unsigned long long>& seeds);
-// One JSON object: average_precision, average_recall, accuracy, categories[], and the spread.
-std::string FormatJson(const MultiRunReport& report, const std::string& configuration_json);
+// One JSON object, indented: average_precision, average_recall, accuracy, runs, spread,
+// `configuration` (as given), categories[] and per_seed[]; figures rounded to six decimals.
+std::string FormatJson(const MultiRunReport& report, const nlohmann::ordered_json& configuration);
 
 }  // namespace motionq::tools
 

@@ -7,7 +7,6 @@
 // Defaults are the best configuration measured on dev.tsv; see --help for every option.
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -24,6 +23,7 @@
 #include "tools/eval_methods.h"
 #include "tools/training_flags.h"
 #include "util/command_line.h"
+#include "util/file.h"
 #include "util/parallel.h"
 #include "util/status.h"
 
@@ -160,21 +160,19 @@ absl::Status Run(const EvalFlags& flags) {
   std::cout << absl::StrFormat("time: %.2f s (reading and features %.2f s)\n", total_seconds,
                                load_seconds);
   if (!flags.json.empty()) {
-    const std::string configuration = absl::StrFormat(
-        "{\"method\": \"%s\", \"window_seconds\": %g, \"stride_seconds\": %g, \"variant\": "
-        "\"%s\", \"normalisation\": \"%s\", \"metric\": \"%s\", \"rerank\": \"%s\", "
-        "\"rerank_candidates\": %d, \"band\": %g, \"restarts\": %d, \"seeds\": \"%s\"}",
-        std::string(MethodName(settings.method)), features.window_seconds, features.stride_seconds,
-        std::string(FeatureVariantName(features.variant)),
-        std::string(NormalisationKindName(settings.training.normalisation)),
-        std::string(HistogramMetricName(settings.retrieval.metric)),
-        std::string(RerankName(settings.retrieval.rerank)), settings.retrieval.candidates,
-        settings.retrieval.dtw.band_fraction, settings.training.restarts, flags.seeds);
-    std::ofstream out(flags.json);
-    out << FormatJson(report, configuration);
-    if (!out) {
-      return absl::PermissionDeniedError(absl::StrCat(flags.json, ": cannot write"));
-    }
+    const nlohmann::ordered_json configuration = {
+        {"method", MethodName(settings.method)},
+        {"window_seconds", features.window_seconds},
+        {"stride_seconds", features.stride_seconds},
+        {"variant", FeatureVariantName(features.variant)},
+        {"normalisation", NormalisationKindName(settings.training.normalisation)},
+        {"metric", HistogramMetricName(settings.retrieval.metric)},
+        {"rerank", RerankName(settings.retrieval.rerank)},
+        {"rerank_candidates", settings.retrieval.candidates},
+        {"band", settings.retrieval.dtw.band_fraction},
+        {"restarts", settings.training.restarts},
+        {"seeds", flags.seeds}};
+    MOTIONQ_RETURN_IF_ERROR(WriteFile(flags.json, FormatJson(report, configuration)));
   }
   return absl::OkStatus();
 }

@@ -6,7 +6,6 @@
 #include "client/cli/command.h"
 #include "client/cli/exit_code.h"
 #include "client/cli/proto_text.h"
-#include "client/json_writer.h"
 #include "motionq/v1/codebook.pb.h"
 
 namespace motionq::cli {
@@ -32,20 +31,12 @@ int RunTrain(CommandContext& context, const TrainFlags& flags) {
   absl::StatusOr<v1::TrainCodebookResponse> response = context.client.TrainCodebook(request);
   if (!response.ok()) return ReportError(context, "train", response.status());
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject()
-        .Key("codebook_version")
-        .Int(response->codebook_version())
-        .Key("training_clips")
-        .Uint(response->training_clip_count())
-        .Key("training_windows")
-        .Uint(response->training_window_count())
-        .Key("requantized_clips")
-        .Uint(response->requantized_clip_count())
-        .Key("log_likelihood")
-        .Double(response->log_likelihood())
-        .EndObject();
-    context.out << json.text() << "\n";
+    const Json json = {{"codebook_version", response->codebook_version()},
+                       {"training_clips", response->training_clip_count()},
+                       {"training_windows", response->training_window_count()},
+                       {"requantized_clips", response->requantized_clip_count()},
+                       {"log_likelihood", response->log_likelihood()}};
+    context.out << JsonText(json) << "\n";
     return kExitOk;
   }
   context.out << absl::StrFormat(
@@ -78,35 +69,19 @@ int RunStats(CommandContext& context) {
   const v1::FeatureConfig& features = stats->active_codebook().features();
   const v1::TrainingSummary& training = stats->active_codebook().training();
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject()
-        .Key("clips")
-        .Uint(stats->clip_count())
-        .Key("frames")
-        .Uint(stats->frame_count())
-        .Key("skeletons")
-        .Uint(stats->skeleton_count())
-        .Key("active_codebook_version")
-        .Int(stats->active_codebook_version())
-        .Key("codebooks")
-        .Uint(stats->codebook_count())
-        .Key("database_bytes")
-        .Uint(stats->database_bytes())
-        .Key("codebook")
-        .BeginObject()
-        .Key("window_seconds")
-        .Double(features.window_seconds())
-        .Key("stride_seconds")
-        .Double(features.stride_seconds())
-        .Key("feature_variant")
-        .String(VariantName(features.variant()))
-        .Key("training_clips")
-        .Uint(training.clip_count())
-        .Key("training_windows")
-        .Uint(training.window_count())
-        .EndObject()
-        .EndObject();
-    context.out << json.text() << "\n";
+    const Json codebook = {{"window_seconds", features.window_seconds()},
+                           {"stride_seconds", features.stride_seconds()},
+                           {"feature_variant", std::string(VariantName(features.variant()))},
+                           {"training_clips", training.clip_count()},
+                           {"training_windows", training.window_count()}};
+    const Json json = {{"clips", stats->clip_count()},
+                       {"frames", stats->frame_count()},
+                       {"skeletons", stats->skeleton_count()},
+                       {"active_codebook_version", stats->active_codebook_version()},
+                       {"codebooks", stats->codebook_count()},
+                       {"database_bytes", stats->database_bytes()},
+                       {"codebook", codebook}};
+    context.out << JsonText(json) << "\n";
     return kExitOk;
   }
   context.out << absl::StrFormat(
@@ -127,9 +102,7 @@ int RunHealth(CommandContext& context, const std::string& service) {
   if (!status.ok()) return ReportError(context, "health", status.status());
   const std::string& name = HealthStatus::ServingStatus_Name(*status);
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject().Key("status").String(name).EndObject();
-    context.out << json.text() << "\n";
+    context.out << JsonText({{"status", name}}) << "\n";
   } else {
     context.out << name << "\n";
   }

@@ -11,14 +11,12 @@
 #include "client/cli/command.h"
 #include "client/cli/exit_code.h"
 #include "client/cli/proto_text.h"
-#include "client/json_writer.h"
 #include "client/table_printer.h"
 #include "util/file.h"
 
 namespace motionq::cli {
 namespace {
 
-using client::JsonWriter;
 using client::TablePrinter;
 
 std::string TagsText(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
@@ -60,32 +58,18 @@ int RunUpload(CommandContext& context, const UploadFlags& flags) {
   uint64_t windows = 0;
   for (const v1::SymbolRun& run : response->symbols()) windows += run.length();
   if (context.json) {
-    JsonWriter json;
-    json.BeginObject()
-        .Key("id")
-        .Int(response->clip_id())
-        .Key("created")
-        .Bool(response->created())
-        .Key("name")
-        .String(metadata.name())
-        .Key("label")
-        .String(metadata.label())
-        .Key("subject")
-        .String(metadata.subject())
-        .Key("frames")
-        .Uint(response->frame_count())
-        .Key("windows")
-        .Uint(windows)
-        .Key("skeleton_id")
-        .Int(response->skeleton_id())
-        .Key("codebook_version")
-        .Int(response->codebook_version())
-        .Key("histogram");
-    WriteHistogramJson(json, response->histogram());
-    json.Key("symbols");
-    WriteSymbolsJson(json, response->symbols());
-    json.EndObject();
-    context.out << json.text() << "\n";
+    const Json json = {{"id", response->clip_id()},
+                       {"created", response->created()},
+                       {"name", metadata.name()},
+                       {"label", metadata.label()},
+                       {"subject", metadata.subject()},
+                       {"frames", response->frame_count()},
+                       {"windows", windows},
+                       {"skeleton_id", response->skeleton_id()},
+                       {"codebook_version", response->codebook_version()},
+                       {"histogram", HistogramJson(response->histogram())},
+                       {"symbols", SymbolsJson(response->symbols())}};
+    context.out << JsonText(json) << "\n";
     return kExitOk;
   }
   context.out << absl::StrFormat(
@@ -103,13 +87,9 @@ int RunGet(CommandContext& context, int64_t id) {
   if (!response.ok()) return ReportError(context, absl::StrCat("get ", id), response.status());
   const v1::ClipSummary& clip = response->clip();
   if (context.json) {
-    JsonWriter json;
-    json.BeginObject();
-    WriteClipMembersJson(json, clip);
-    json.Key("symbols");
-    WriteSymbolsJson(json, response->symbols());
-    json.EndObject();
-    context.out << json.text() << "\n";
+    Json json = ClipJson(clip);
+    json["symbols"] = SymbolsJson(response->symbols());
+    context.out << JsonText(json) << "\n";
     return kExitOk;
   }
   context.out << absl::StrFormat(
@@ -156,15 +136,10 @@ int RunList(CommandContext& context, const ListFlags& flags) {
   } while (!next_page_token.empty() && (limit == 0 || static_cast<int64_t>(clips.size()) < limit));
 
   if (context.json) {
-    JsonWriter json;
-    json.BeginObject().Key("clips").BeginArray();
-    for (const v1::ClipSummary& clip : clips) {
-      json.BeginObject();
-      WriteClipMembersJson(json, clip);
-      json.EndObject();
-    }
-    json.EndArray().Key("next_page_token").String(next_page_token).EndObject();
-    context.out << json.text() << "\n";
+    Json listed = Json::array();
+    for (const v1::ClipSummary& clip : clips) listed.push_back(ClipJson(clip));
+    context.out << JsonText({{"clips", std::move(listed)}, {"next_page_token", next_page_token}})
+                << "\n";
     return kExitOk;
   }
   TablePrinter table({{"id", TablePrinter::Align::kRight},
@@ -191,9 +166,7 @@ int RunDelete(CommandContext& context, int64_t id) {
   const absl::Status status = context.client.DeleteClip(id);
   if (!status.ok()) return ReportError(context, absl::StrCat("delete ", id), status);
   if (context.json) {
-    JsonWriter json;
-    json.BeginObject().Key("id").Int(id).Key("deleted").Bool(true).EndObject();
-    context.out << json.text() << "\n";
+    context.out << JsonText({{"id", id}, {"deleted", true}}) << "\n";
   } else {
     context.out << "deleted clip " << id << "\n";
   }

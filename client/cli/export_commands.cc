@@ -18,7 +18,6 @@
 #include "client/cli/exit_code.h"
 #include "client/cli/labels_file.h"
 #include "client/cli/proto_text.h"
-#include "client/json_writer.h"
 #include "util/file.h"
 
 namespace motionq::cli {
@@ -46,20 +45,12 @@ int RunExport(CommandContext& context, const ExportFlags& flags) {
       context.client.ExportClip(flags.id, v1::CLIP_FORMAT_UNSPECIFIED, flags.out);
   if (!header.ok()) return ReportError(context, absl::StrCat("export ", flags.id), header.status());
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject()
-        .Key("id")
-        .Int(header->clip().clip_id())
-        .Key("name")
-        .String(header->clip().name())
-        .Key("file")
-        .String(flags.out)
-        .Key("bytes")
-        .Uint(header->size_bytes())
-        .Key("sha256")
-        .String(header->sha256())
-        .EndObject();
-    context.out << json.text() << "\n";
+    const Json json = {{"id", header->clip().clip_id()},
+                       {"name", header->clip().name()},
+                       {"file", flags.out},
+                       {"bytes", header->size_bytes()},
+                       {"sha256", header->sha256()}};
+    context.out << JsonText(json) << "\n";
     return kExitOk;
   }
   context.out << absl::StrFormat("clip %d (%s) written to %s: %s, SHA-256 %s\n",
@@ -76,24 +67,14 @@ int RunBackup(CommandContext& context, const std::string& out) {
   if (!header.ok()) return ReportError(context, "backup", header.status());
   const double seconds = absl::ToDoubleSeconds(absl::Now() - start);
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject()
-        .Key("file")
-        .String(out)
-        .Key("bytes")
-        .Uint(header->size_bytes())
-        .Key("clips")
-        .Uint(header->clip_count())
-        .Key("skeletons")
-        .Uint(header->skeleton_count())
-        .Key("active_codebook_version")
-        .Int(header->active_codebook_version())
-        .Key("schema_version")
-        .Uint(header->schema_version())
-        .Key("seconds")
-        .Double(seconds)
-        .EndObject();
-    context.out << json.text() << "\n";
+    const Json json = {{"file", out},
+                       {"bytes", header->size_bytes()},
+                       {"clips", header->clip_count()},
+                       {"skeletons", header->skeleton_count()},
+                       {"active_codebook_version", header->active_codebook_version()},
+                       {"schema_version", header->schema_version()},
+                       {"seconds", seconds}};
+    context.out << JsonText(json) << "\n";
     return kExitOk;
   }
   context.out << absl::StrFormat(
@@ -277,47 +258,30 @@ int RunExportDir(CommandContext& context, const ExportDirFlags& flags) {
   }
   const double seconds = absl::ToDoubleSeconds(absl::Now() - start);
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject().Key("folder").String(folder.string()).Key("clips").Uint(clips->size());
-    json.Key("exported").BeginArray();
+    Json exported_json = Json::array();
+    Json failed_json = Json::array();
     for (const Exported& outcome : outcomes) {
-      if (!outcome.status.ok()) continue;
-      json.BeginObject()
-          .Key("id")
-          .Int(outcome.clip.clip_id())
-          .Key("name")
-          .String(outcome.clip.name())
-          .Key("file")
-          .String(outcome.file)
-          .Key("bytes")
-          .Uint(outcome.bytes)
-          .EndObject();
+      if (outcome.status.ok()) {
+        exported_json.push_back({{"id", outcome.clip.clip_id()},
+                                 {"name", outcome.clip.name()},
+                                 {"file", outcome.file},
+                                 {"bytes", outcome.bytes}});
+      } else {
+        failed_json.push_back({{"id", outcome.clip.clip_id()},
+                               {"name", outcome.clip.name()},
+                               {"code", absl::StatusCodeToString(outcome.status.code())},
+                               {"message", std::string(outcome.status.message())}});
+      }
     }
-    json.EndArray().Key("failed").BeginArray();
-    for (const Exported& outcome : outcomes) {
-      if (outcome.status.ok()) continue;
-      json.BeginObject()
-          .Key("id")
-          .Int(outcome.clip.clip_id())
-          .Key("name")
-          .String(outcome.clip.name())
-          .Key("code")
-          .String(absl::StatusCodeToString(outcome.status.code()))
-          .Key("message")
-          .String(outcome.status.message())
-          .EndObject();
-    }
-    json.EndArray()
-        .Key("skeletons")
-        .Uint(skeleton_files)
-        .Key("bytes")
-        .Uint(bytes)
-        .Key("seconds")
-        .Double(seconds)
-        .Key("stopped")
-        .Bool(!stop_status.ok())
-        .EndObject();
-    context.out << json.text() << "\n";
+    const Json json = {{"folder", folder.string()},
+                       {"clips", clips->size()},
+                       {"exported", std::move(exported_json)},
+                       {"failed", std::move(failed_json)},
+                       {"skeletons", skeleton_files},
+                       {"bytes", bytes},
+                       {"seconds", seconds},
+                       {"stopped", !stop_status.ok()}};
+    context.out << JsonText(json) << "\n";
   } else {
     context.out << absl::StrFormat("exported %d of %s to %s in %.1f s: %s, %s", exported,
                                    Count(clips->size(), "clip"), folder.string(), seconds,

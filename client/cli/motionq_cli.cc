@@ -8,7 +8,7 @@
 #include "client/channel.h"
 #include "client/cli/command.h"
 #include "client/cli/exit_code.h"
-#include "client/json_writer.h"
+#include "client/cli/proto_text.h"
 
 namespace motionq::cli {
 namespace {
@@ -71,17 +71,9 @@ int ReportError(CommandContext& context, absl::string_view what, const absl::Sta
                 << "? Set --server HOST:PORT or MOTIONQ_SERVER.\n";
   }
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject()
-        .Key("error")
-        .BeginObject()
-        .Key("code")
-        .String(absl::StatusCodeToString(status.code()))
-        .Key("message")
-        .String(status.message())
-        .EndObject()
-        .EndObject();
-    context.out << json.text() << "\n";
+    const Json error = {{"code", absl::StatusCodeToString(status.code())},
+                        {"message", std::string(status.message())}};
+    context.out << JsonText({{"error", error}}) << "\n";
   }
   return ExitCodeFor(status);
 }

@@ -5,7 +5,6 @@
 #include "client/cli/command.h"
 #include "client/cli/exit_code.h"
 #include "client/cli/proto_text.h"
-#include "client/json_writer.h"
 #include "client/svg_plot.h"
 #include "util/file.h"
 
@@ -44,18 +43,11 @@ int RunPlot(CommandContext& context, const PlotFlags& flags) {
   const absl::Status written = WriteFile(out_path, client::RenderClipSvg(plot));
   if (!written.ok()) return ReportError(context, absl::StrCat("plot ", id), written);
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject()
-        .Key("id")
-        .Int(id)
-        .Key("out")
-        .String(out_path)
-        .Key("runs")
-        .Uint(plot.runs.size())
-        .Key("bars")
-        .Int(client::kSymbolCount)
-        .EndObject();
-    context.out << json.text() << "\n";
+    context.out << JsonText({{"id", id},
+                             {"out", out_path},
+                             {"runs", plot.runs.size()},
+                             {"bars", client::kSymbolCount}})
+                << "\n";
   } else {
     context.out << "wrote " << out_path << " (" << plot.runs.size() << " runs, "
                 << client::kSymbolCount << " histogram bars)\n";

@@ -46,48 +46,44 @@ std::string ByteSizeText(uint64_t bytes) {
   return absl::StrFormat("%.1f MiB (%d bytes)", kib / 1024, bytes);
 }
 
-void WriteHistogramJson(client::JsonWriter& json, const v1::Histogram& histogram) {
+std::string JsonText(const Json& json) {
+  return json.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+Json HistogramJson(const v1::Histogram& histogram) {
   const client::HistogramBins bins = HistogramBinsOf(histogram);
-  json.BeginObject();
-  for (int s = 0; s < client::kSymbolCount; ++s) json.Key(client::SymbolName(s)).Double(bins[s]);
-  json.EndObject();
+  Json json = Json::object();
+  for (int s = 0; s < client::kSymbolCount; ++s) json[std::string(client::SymbolName(s))] = bins[s];
+  return json;
 }
 
-void WriteSymbolsJson(client::JsonWriter& json, const SymbolRuns& runs) {
-  json.BeginArray();
+Json SymbolsJson(const SymbolRuns& runs) {
+  Json json = Json::array();
   for (const v1::SymbolRun& run : runs) {
-    json.BeginObject()
-        .Key("symbol")
-        .String(client::SymbolName(run.symbol()))
-        .Key("length")
-        .Uint(run.length())
-        .EndObject();
+    json.push_back(
+        {{"symbol", std::string(client::SymbolName(run.symbol()))}, {"length", run.length()}});
   }
-  json.EndArray();
+  return json;
 }
 
-void WriteClipMembersJson(client::JsonWriter& json, const v1::ClipSummary& clip) {
-  json.Key("id").Int(clip.clip_id());
-  json.Key("name").String(clip.name());
-  json.Key("label").String(clip.label());
-  json.Key("subject").String(clip.subject());
-  json.Key("tags").BeginObject();
-  for (const v1::Tag& tag : clip.tags()) json.Key(tag.key()).String(tag.value());
-  json.EndObject();
-  json.Key("fps").Double(clip.fps());
-  json.Key("frames").Uint(clip.frame_count());
-  json.Key("duration_seconds").Double(clip.frame_count() / (clip.fps() > 0 ? clip.fps() : 120.0));
-  json.Key("windows").Uint(clip.window_count());
-  json.Key("skeleton_id").Int(clip.skeleton_id());
-  json.Key("created_at");
-  if (clip.has_created_at()) {
-    json.String(google::protobuf::util::TimeUtil::ToString(clip.created_at()));
-  } else {
-    json.Null();
-  }
-  json.Key("codebook_version").Int(clip.codebook_version());
-  json.Key("histogram");
-  WriteHistogramJson(json, clip.histogram());
+Json ClipJson(const v1::ClipSummary& clip) {
+  Json tags = Json::object();
+  for (const v1::Tag& tag : clip.tags()) tags[tag.key()] = tag.value();
+  return {{"id", clip.clip_id()},
+          {"name", clip.name()},
+          {"label", clip.label()},
+          {"subject", clip.subject()},
+          {"tags", std::move(tags)},
+          {"fps", clip.fps()},
+          {"frames", clip.frame_count()},
+          {"duration_seconds", clip.frame_count() / (clip.fps() > 0 ? clip.fps() : 120.0)},
+          {"windows", clip.window_count()},
+          {"skeleton_id", clip.skeleton_id()},
+          {"created_at", clip.has_created_at()
+                             ? Json(google::protobuf::util::TimeUtil::ToString(clip.created_at()))
+                             : Json(nullptr)},
+          {"codebook_version", clip.codebook_version()},
+          {"histogram", HistogramJson(clip.histogram())}};
 }
 
 namespace {

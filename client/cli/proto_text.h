@@ -8,14 +8,16 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "client/json_writer.h"
 #include "client/svg_plot.h"
 #include "google/protobuf/repeated_field.h"
 #include "motionq/v1/common.pb.h"
+#include "nlohmann/json.hpp"
 
 namespace motionq::cli {
 
 using SymbolRuns = google::protobuf::RepeatedPtrField<v1::SymbolRun>;
+// JSON values keep their members in the order they were added.
+using Json = nlohmann::ordered_json;
 
 // "L(3) TAL(5) AL(2)"; "(none)" when empty.
 std::string RunLengthText(const SymbolRuns& runs);
@@ -28,14 +30,16 @@ std::string DurationText(uint32_t frame_count, double fps);
 // "1.5 MiB (1572864 bytes)"
 std::string ByteSizeText(uint64_t bytes);
 
+// One line of compact JSON; bytes that are not UTF-8 become U+FFFD, non-finite numbers null.
+std::string JsonText(const Json& json);
 // {"null": 0.04, "T": 0, ...}
-void WriteHistogramJson(client::JsonWriter& json, const v1::Histogram& histogram);
+Json HistogramJson(const v1::Histogram& histogram);
 // [{"symbol": "L", "length": 3}, ...]
-void WriteSymbolsJson(client::JsonWriter& json, const SymbolRuns& runs);
+Json SymbolsJson(const SymbolRuns& runs);
 // {"id", "name", "label", "subject", "tags": {k: v}, "fps", "frames", "duration_seconds",
-//  "windows", "skeleton_id", "created_at", "codebook_version", "histogram"} -- the object's
-// members only, so that callers can add their own.
-void WriteClipMembersJson(client::JsonWriter& json, const v1::ClipSummary& clip);
+//  "windows", "skeleton_id", "created_at", "codebook_version", "histogram"}; callers may add
+// members.
+Json ClipJson(const v1::ClipSummary& clip);
 
 // The names of util/option_names.h ("chi-square", ...); and back, old names included
 // (INVALID_ARGUMENT for another name).

@@ -8,7 +8,6 @@
 #include "client/cli/command.h"
 #include "client/cli/exit_code.h"
 #include "client/cli/proto_text.h"
-#include "client/json_writer.h"
 #include "client/svg_plot.h"
 #include "client/table_printer.h"
 #include "util/file.h"
@@ -21,45 +20,29 @@ std::string DistanceText(double distance) { return absl::StrFormat("%.6f", dista
 
 void PrintJson(CommandContext& context, const v1::SearchResponse& response,
                const std::string& query_name, int64_t query_id, const std::string& svg_path) {
-  client::JsonWriter json;
-  json.BeginObject().Key("query").BeginObject();
-  if (query_id > 0) json.Key("id").Int(query_id);
-  json.Key("name").String(query_name).Key("histogram");
-  WriteHistogramJson(json, response.query_histogram());
-  json.Key("symbols");
-  WriteSymbolsJson(json, response.query_symbols());
-  json.EndObject()
-      .Key("metric")
-      .String(MetricName(response.metric()))
-      .Key("rerank")
-      .String(RerankName(response.rerank()))
-      .Key("codebook_version")
-      .Int(response.codebook_version())
-      .Key("hits")
-      .BeginArray();
+  Json query = Json::object();
+  if (query_id > 0) query["id"] = query_id;
+  query["name"] = query_name;
+  query["histogram"] = HistogramJson(response.query_histogram());
+  query["symbols"] = SymbolsJson(response.query_symbols());
+  Json hits = Json::array();
   int rank = 0;
   for (const v1::SearchHit& hit : response.hits()) {
-    json.BeginObject()
-        .Key("rank")
-        .Int(++rank)
-        .Key("id")
-        .Int(hit.clip_id())
-        .Key("name")
-        .String(hit.name())
-        .Key("label")
-        .String(hit.label())
-        .Key("distance")
-        .Double(hit.distance())
-        .Key("histogram_distance")
-        .Double(hit.histogram_distance())
-        .Key("histogram");
-    WriteHistogramJson(json, hit.histogram());
-    json.EndObject();
+    hits.push_back({{"rank", ++rank},
+                    {"id", hit.clip_id()},
+                    {"name", hit.name()},
+                    {"label", hit.label()},
+                    {"distance", hit.distance()},
+                    {"histogram_distance", hit.histogram_distance()},
+                    {"histogram", HistogramJson(hit.histogram())}});
   }
-  json.EndArray();
-  if (!svg_path.empty()) json.Key("svg").String(svg_path);
-  json.EndObject();
-  context.out << json.text() << "\n";
+  Json json = {{"query", std::move(query)},
+               {"metric", std::string(MetricName(response.metric()))},
+               {"rerank", std::string(RerankName(response.rerank()))},
+               {"codebook_version", response.codebook_version()},
+               {"hits", std::move(hits)}};
+  if (!svg_path.empty()) json["svg"] = svg_path;
+  context.out << JsonText(json) << "\n";
 }
 
 absl::Status WriteSvg(const v1::SearchResponse& response, const std::string& query_name,

@@ -14,7 +14,7 @@
 #include "client/cli/command.h"
 #include "client/cli/exit_code.h"
 #include "client/cli/labels_file.h"
-#include "client/json_writer.h"
+#include "client/cli/proto_text.h"
 #include "client/progress_bar.h"
 #include "util/file.h"
 
@@ -173,44 +173,28 @@ int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
   }
   const double seconds = absl::ToDoubleSeconds(progress.elapsed());
   if (context.json) {
-    client::JsonWriter json;
-    json.BeginObject().Key("files").Uint(files->size()).Key("uploaded").BeginArray();
+    Json uploaded_json = Json::array();
+    Json failed_json = Json::array();
     for (const Outcome& outcome : outcomes) {
-      if (!outcome.status.ok()) continue;
-      json.BeginObject()
-          .Key("file")
-          .String(outcome.file)
-          .Key("id")
-          .Int(outcome.response.clip_id())
-          .Key("label")
-          .String(outcome.label)
-          .Key("frames")
-          .Uint(outcome.response.frame_count())
-          .Key("created")
-          .Bool(outcome.response.created())
-          .EndObject();
+      if (outcome.status.ok()) {
+        uploaded_json.push_back({{"file", outcome.file},
+                                 {"id", outcome.response.clip_id()},
+                                 {"label", outcome.label},
+                                 {"frames", outcome.response.frame_count()},
+                                 {"created", outcome.response.created()}});
+      } else {
+        failed_json.push_back({{"file", outcome.file},
+                               {"code", absl::StatusCodeToString(outcome.status.code())},
+                               {"message", std::string(outcome.status.message())}});
+      }
     }
-    json.EndArray().Key("failed").BeginArray();
-    for (const Outcome& outcome : outcomes) {
-      if (outcome.status.ok()) continue;
-      json.BeginObject()
-          .Key("file")
-          .String(outcome.file)
-          .Key("code")
-          .String(absl::StatusCodeToString(outcome.status.code()))
-          .Key("message")
-          .String(outcome.status.message())
-          .EndObject();
-    }
-    json.EndArray()
-        .Key("frames")
-        .Uint(progress.done_frames())
-        .Key("seconds")
-        .Double(seconds)
-        .Key("stopped")
-        .Bool(!stop_status.ok())
-        .EndObject();
-    context.out << json.text() << "\n";
+    const Json json = {{"files", files->size()},
+                       {"uploaded", std::move(uploaded_json)},
+                       {"failed", std::move(failed_json)},
+                       {"frames", progress.done_frames()},
+                       {"seconds", seconds},
+                       {"stopped", !stop_status.ok()}};
+    context.out << JsonText(json) << "\n";
   } else {
     context.out << absl::StrFormat(
         "uploaded %d of %d clips (%d new, %d already stored), %d frames in %.1f s", uploaded,

@@ -1,5 +1,5 @@
 // Helpers for the client tests: running the real `motionq` binary against a real motionq-server
-// child process (tests/server/server_process.h) and parsing its JSON output.
+// child process (tests/testing/server_process.h) and parsing its JSON output.
 //
 // Failures are reported as GoogleTest failures; nothing throws. Not thread-safe.
 #ifndef MOTIONQ_TESTS_CLIENT_CLI_TEST_UTIL_H_
@@ -12,34 +12,22 @@
 #include <string>
 #include <vector>
 
-#include "tests/server/server_process.h"
+#include "tests/testing/files.h"
+#include "tests/testing/server_process.h"
+#include "tests/testing/subprocess.h"
+#include "tests/testing/temp_dir.h"
 
 namespace motionq::client::testing {
 
-// A fresh folder under the system temp dir, removed with everything in it on destruction.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
+using ::motionq::testing::PickFreePort;
+using ::motionq::testing::ReadFileOrFail;
+using ::motionq::testing::ServerProcess;
+using ::motionq::testing::TempDir;
+using ::motionq::testing::TestDataPath;
+using ::motionq::testing::WriteFileOrFail;
+using CliResult = ::motionq::testing::ProcessResult;
 
- private:
-  std::filesystem::path path_;
-};
-
-// The real motionq-server as a child process (shared with the server tests).
-using ::motionq::server::testing::ServerProcess;
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs MOTIONQ_BIN_DIR/motionq with `args` and extra environment variables; stdin is
-// /dev/null, so stdout is never a terminal.
+// Runs the motionq binary with `args` and extra environment variables (testing::RunBinary).
 CliResult RunCli(const std::vector<std::string>& args,
                  const std::map<std::string, std::string>& env = {});
 
@@ -49,12 +37,6 @@ google::protobuf::Value ParseJson(const std::string& text);
 // The member `key` of a JSON object value (a null Value if absent).
 const google::protobuf::Value& Member(const google::protobuf::Value& object,
                                       const std::string& key);
-
-// A port that was free a moment ago (bound to 0, then released).
-int PickFreePort();
-
-std::string TestDataPath(const std::string& name);
-std::string ReadFile(const std::filesystem::path& path);
 
 // Compares `actual` with tests/client/golden/`name`; with MOTIONQ_UPDATE_GOLDEN=1 set, writes
 // it instead.

@@ -12,7 +12,7 @@
 namespace motionq::client {
 namespace {
 
-using testing::ReadFile;
+using testing::ReadFileOrFail;
 using testing::TempDir;
 
 // SHA-256("hello world").
@@ -25,11 +25,11 @@ TEST(DownloadFileTest, VerifiedDownloadReplacesTheFile) {
   auto file = DownloadFile::Create(path);
   ASSERT_TRUE(file.ok()) << file.status();
   ASSERT_TRUE(file->Append("hello ").ok());
-  EXPECT_EQ(ReadFile(path), "old");  // nothing replaced before the commit
+  EXPECT_EQ(ReadFileOrFail(path), "old");  // nothing replaced before the commit
   ASSERT_TRUE(file->Append("world").ok());
   EXPECT_EQ(file->size(), 11u);
   ASSERT_TRUE(file->Commit(11, kHelloSha256).ok());
-  EXPECT_EQ(ReadFile(path), "hello world");
+  EXPECT_EQ(ReadFileOrFail(path), "hello world");
   EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
   EXPECT_EQ(file->Commit(11, kHelloSha256).code(), absl::StatusCode::kFailedPrecondition);
 }
@@ -57,7 +57,7 @@ TEST(DownloadFileTest, SizeOrDigestMismatchIsDataLossAndChangesNothing) {
     ASSERT_TRUE(file.ok());
     ASSERT_TRUE(file->Append("partial").ok());
   }
-  EXPECT_EQ(ReadFile(path), "old");
+  EXPECT_EQ(ReadFileOrFail(path), "old");
   EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
 }
 

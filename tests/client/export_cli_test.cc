@@ -109,7 +109,7 @@ TEST_F(ExportCliTest, ExportDirThenUploadDirStoresTheSameClipsElsewhere) {
   EXPECT_EQ(Member(exported, "failed").list_value().values_size(), 0);
   EXPECT_EQ(Member(exported, "skeletons").number_value(), 4);
   for (const char* name : {"07_01.amc", "09_01.amc", "131_07.amc", "141_01.amc", "16_35.amc"}) {
-    EXPECT_EQ(ReadFile(out / name), ReadFile(TestDataPath(name))) << name;
+    EXPECT_EQ(ReadFileOrFail(out / name), ReadFileOrFail(TestDataPath(name))) << name;
   }
   // Patient data: the folder and every file in it are the owner's only.
   using std::filesystem::perms;
@@ -137,8 +137,9 @@ TEST_F(ExportCliTest, ExportWritesOneClipAndMissingOnesExitWithTheirCode) {
   const std::filesystem::path file = dir_.path() / "one.amc";
   const Value exported = RunJson({"export", "3", "--out", file.string()}, server_.address());
   const std::string name = Member(exported, "name").string_value();
-  EXPECT_EQ(ReadFile(file), ReadFile(TestDataPath(name)));
-  EXPECT_EQ(Member(exported, "sha256").string_value(), Sha256Hex(ReadFile(TestDataPath(name))));
+  EXPECT_EQ(ReadFileOrFail(file), ReadFileOrFail(TestDataPath(name)));
+  EXPECT_EQ(Member(exported, "sha256").string_value(),
+            Sha256Hex(ReadFileOrFail(TestDataPath(name))));
   EXPECT_EQ(Member(exported, "bytes").number_value(), std::filesystem::file_size(file));
 
   const CliResult text = RunCli(With({"export", "3", "--out", file.string()}, server_.address()));
@@ -148,8 +149,8 @@ TEST_F(ExportCliTest, ExportWritesOneClipAndMissingOnesExitWithTheirCode) {
 
   const CliResult missing =
       RunCli(With({"export", "99", "--out", file.string()}, server_.address()));
-  EXPECT_EQ(missing.exit_code, 15) << missing.err;          // 10 + NOT_FOUND
-  EXPECT_EQ(ReadFile(file), ReadFile(TestDataPath(name)));  // left as it was
+  EXPECT_EQ(missing.exit_code, 15) << missing.err;                      // 10 + NOT_FOUND
+  EXPECT_EQ(ReadFileOrFail(file), ReadFileOrFail(TestDataPath(name)));  // left as it was
 }
 
 TEST_F(ExportCliTest, BackupWritesADatabaseAnotherServerServes) {
@@ -196,7 +197,8 @@ TEST(ExportCmuTest, EveryCmuClipComesBackByteIdentical) {
   const CliResult exported = RunCli(With({"export-dir", out.string()}, server.address()));
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
   for (const std::filesystem::path& clip : clips) {
-    EXPECT_EQ(Sha256Hex(ReadFile(out / clip.filename())), Sha256Hex(ReadFile(clip))) << clip;
+    EXPECT_EQ(Sha256Hex(ReadFileOrFail(out / clip.filename())), Sha256Hex(ReadFileOrFail(clip)))
+        << clip;
   }
   std::filesystem::remove_all(db_dir);
 }

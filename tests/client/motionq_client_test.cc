@@ -31,7 +31,7 @@ Client MakeClient(const std::string& address, ClientOptions options = {}) {
 v1::ClipMetadata Metadata(const std::string& name, const std::string& asf) {
   v1::ClipMetadata metadata;
   metadata.set_name(name);
-  metadata.set_asf_text(ReadFile(TestDataPath(asf)));
+  metadata.set_asf_text(ReadFileOrFail(TestDataPath(asf)));
   return metadata;
 }
 
@@ -157,7 +157,7 @@ TEST(MotionqClientTest, ExportWritesTheUploadedBytesAndFailuresLeaveTheFileAlone
   absl::StatusOr<v1::ExportedClip> header =
       client.ExportClip(uploaded->clip_id(), v1::CLIP_FORMAT_UNSPECIFIED, out.string());
   ASSERT_TRUE(header.ok()) << header.status();
-  EXPECT_EQ(ReadFile(out), ReadFile(TestDataPath("131_07.amc")));  // CRLF and all
+  EXPECT_EQ(ReadFileOrFail(out), ReadFileOrFail(TestDataPath("131_07.amc")));  // CRLF and all
   EXPECT_EQ(header->size_bytes(), std::filesystem::file_size(out));
   EXPECT_EQ(header->clip().name(), "131_07.amc");
   EXPECT_EQ(std::filesystem::status(out).permissions() & std::filesystem::perms::all,
@@ -168,7 +168,7 @@ TEST(MotionqClientTest, ExportWritesTheUploadedBytesAndFailuresLeaveTheFileAlone
   absl::StatusOr<v1::ExportedClip> missing =
       client.ExportClip(uploaded->clip_id() + 9, v1::CLIP_FORMAT_UNSPECIFIED, out.string());
   EXPECT_TRUE(absl::IsNotFound(missing.status())) << missing.status();
-  EXPECT_EQ(ReadFile(out), "what was here");
+  EXPECT_EQ(ReadFileOrFail(out), "what was here");
   EXPECT_EQ(FilesIn(out_dir), std::vector<std::string>{"clip.amc"});
   absl::StatusOr<v1::ExportedClip> unwritable = client.ExportClip(
       uploaded->clip_id(), v1::CLIP_FORMAT_UNSPECIFIED, (dir.path() / "no" / "x.amc").string());
@@ -176,7 +176,7 @@ TEST(MotionqClientTest, ExportWritesTheUploadedBytesAndFailuresLeaveTheFileAlone
 
   absl::StatusOr<v1::GetSkeletonResponse> skeleton = client.GetSkeleton(uploaded->skeleton_id());
   ASSERT_TRUE(skeleton.ok()) << skeleton.status();
-  EXPECT_EQ(skeleton->asf_text(), ReadFile(TestDataPath("131.asf")));
+  EXPECT_EQ(skeleton->asf_text(), ReadFileOrFail(TestDataPath("131.asf")));
 }
 
 TEST(MotionqClientTest, BackupWritesADatabaseAServerCanServe) {
@@ -206,7 +206,7 @@ TEST(MotionqClientTest, BackupWritesADatabaseAServerCanServe) {
   EXPECT_EQ(stats->clip_count(), 2u);
   const std::filesystem::path exported = dir.path() / "07_02.amc";
   ASSERT_TRUE(client.ExportClip(clip_id, v1::CLIP_FORMAT_AMC, exported.string()).ok());
-  EXPECT_EQ(ReadFile(exported), ReadFile(TestDataPath("07_02.amc")));
+  EXPECT_EQ(ReadFileOrFail(exported), ReadFileOrFail(TestDataPath("07_02.amc")));
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-// Helpers shared by the ASF/AMC/BVH reader and writer tests: test data paths, file contents, an
-// independent frame count, and checks of "<source>:<line>: ..." errors.
+// Helpers shared by the ASF/AMC/BVH reader and writer tests: small skeletons, the shipped clips,
+// an independent frame count, and checks of "<source>:<line>: ..." errors.
 #ifndef MOTIONQ_TESTS_CORE_ACCLAIM_TEST_UTIL_H_
 #define MOTIONQ_TESTS_CORE_ACCLAIM_TEST_UTIL_H_
 
@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "tests/testing/files.h"
 
 namespace motionq::testing {
 
@@ -99,16 +100,6 @@ inline std::vector<ShippedClip> ShippedClips() {
   std::sort(clips.begin(), clips.end(),
             [](const ShippedClip& a, const ShippedClip& b) { return a.amc < b.amc; });
   return clips;
-}
-
-inline std::string TestDataPath(std::string_view name) {
-  return std::string(MOTIONQ_TEST_DATA_DIR) + "/" + std::string(name);
-}
-
-inline std::string ReadFileOrDie(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in.good()) << "cannot open " << path;
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 // Frames in an AMC text counted without the reader: lines that hold only an integer.

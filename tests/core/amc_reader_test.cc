@@ -20,7 +20,7 @@ using ::motionq::testing::ExpectSameErrorWhenChunked;
 using ::motionq::testing::kTinyAsf;
 using ::motionq::testing::LineOf;
 using ::motionq::testing::Mutate;
-using ::motionq::testing::ReadFileOrDie;
+using ::motionq::testing::ReadFileOrFail;
 using ::motionq::testing::ReplaceOnce;
 using ::motionq::testing::ShippedClip;
 using ::motionq::testing::ShippedClips;
@@ -284,7 +284,7 @@ TEST(AmcReaderTest, RejectsRandomBinary) {
 }
 
 TEST(AmcReaderTest, RandomEditsGiveAMotionOrALineNumberedError) {
-  const std::string walk = ReadFileOrDie(TestDataPath("07_01.amc"));
+  const std::string walk = ReadFileOrFail(TestDataPath("07_01.amc"));
   absl::StatusOr<Skeleton> skeleton = ReadAsfFile(TestDataPath("07.asf"));
   ASSERT_TRUE(skeleton.ok()) << skeleton.status();
   std::mt19937 random(1213);
@@ -371,7 +371,7 @@ class ShippedClipTest : public ::testing::TestWithParam<ShippedClip> {
     absl::StatusOr<Skeleton> skeleton = ReadAsfFile(TestDataPath(GetParam().asf));
     ASSERT_TRUE(skeleton.ok()) << skeleton.status();
     skeleton_ = *std::move(skeleton);
-    text_ = ReadFileOrDie(TestDataPath(GetParam().amc));
+    text_ = ReadFileOrFail(TestDataPath(GetParam().amc));
   }
   Skeleton skeleton_;
   std::string text_;
@@ -437,7 +437,7 @@ TEST(AmcReaderTest, FirstFrameOfWalkClipHasTheFileValues) {
 TEST(AmcReaderTest, CrlfClipMatchesItsLfCopy) {
   absl::StatusOr<Skeleton> skeleton = ReadAsfFile(TestDataPath("131.asf"));
   ASSERT_TRUE(skeleton.ok()) << skeleton.status();
-  const std::string crlf = ReadFileOrDie(TestDataPath("131_07.amc"));
+  const std::string crlf = ReadFileOrFail(TestDataPath("131_07.amc"));
   ASSERT_NE(crlf.find("\r\n"), std::string::npos);
   std::string lf;
   for (char c : crlf) {

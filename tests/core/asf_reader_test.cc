@@ -16,7 +16,7 @@ using ::motionq::testing::ExpectErrorAt;
 using ::motionq::testing::kTinyAsf;
 using ::motionq::testing::LineOf;
 using ::motionq::testing::Mutate;
-using ::motionq::testing::ReadFileOrDie;
+using ::motionq::testing::ReadFileOrFail;
 using ::motionq::testing::ReplaceOnce;
 using ::motionq::testing::TestDataPath;
 using ::testing::ElementsAre;
@@ -136,7 +136,7 @@ TEST(AsfReaderTest, ShippedSkeletonsHave62Channels) {
 }
 
 TEST(AsfReaderTest, CrlfSkeletonMatchesItsLfCopy) {
-  std::string crlf = ReadFileOrDie(TestDataPath("16.asf"));
+  std::string crlf = ReadFileOrFail(TestDataPath("16.asf"));
   ASSERT_NE(crlf.find("\r\n"), std::string::npos);
   std::string lf;
   for (char c : crlf) {
@@ -275,7 +275,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Rejection>& info) { return info.param.name; });
 
 TEST(AsfReaderTest, RandomEditsGiveASkeletonOrALineNumberedError) {
-  const std::string cmu = ReadFileOrDie(TestDataPath("16.asf"));
+  const std::string cmu = ReadFileOrFail(TestDataPath("16.asf"));
   std::mt19937 random(1213);
   for (int round = 0; round < 3000; ++round) {
     const std::string text =

@@ -19,7 +19,7 @@ using ::motionq::testing::ExpectErrorAt;
 using ::motionq::testing::ExpectSameErrorWhenChunked;
 using ::motionq::testing::LineOf;
 using ::motionq::testing::Mutate;
-using ::motionq::testing::ReadFileOrDie;
+using ::motionq::testing::ReadFileOrFail;
 using ::motionq::testing::ReplaceOnce;
 using ::motionq::testing::TestDataPath;
 using ::testing::ElementsAre;
@@ -553,7 +553,7 @@ TEST(BvhReaderTest, ReadsTheWholeCgspeedClipWhenPresent) {
   const std::filesystem::path path =
       std::filesystem::path(MOTIONQ_SHARED_DATA_DIR) / "bvh" / "01_01.bvh";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
-  const std::string text = ReadFileOrDie(path.string());
+  const std::string text = ReadFileOrFail(path.string());
   absl::StatusOr<BvhClip> whole = ParseBvh(text);
   ASSERT_TRUE(whole.ok()) << whole.status();
   EXPECT_EQ(whole->motion.frame_count(), 2752);

@@ -77,12 +77,12 @@ TEST(TokenTableTest, RejectsMalformedLinesNamingTheLineButNotTheToken) {
 TEST(ReadTokensFileTest, WarnsWhenOthersCanReadTheFile) {
   testing::TempDir dir;
   const auto path = dir.path() / "tokens";
-  testing::WriteFileBytes(path, std::string(kReadToken) + " read\n", 0600);
+  testing::WriteFileOrFail(path, std::string(kReadToken) + " read\n", 0600);
   std::string warning = "stale";
   ASSERT_TRUE(ReadTokensFile(path.string(), &warning).ok());
   EXPECT_EQ(warning, "");
 
-  testing::WriteFileBytes(path, std::string(kReadToken) + " read\n", 0644);
+  testing::WriteFileOrFail(path, std::string(kReadToken) + " read\n", 0644);
   ASSERT_TRUE(ReadTokensFile(path.string(), &warning).ok());
   EXPECT_THAT(warning, HasSubstr("mode 0644"));
   EXPECT_THAT(warning, HasSubstr("chmod 600"));
@@ -96,7 +96,7 @@ TEST(ReadTokensFileTest, MissingFileIsNotFoundAndBadLinesNameThePath) {
   EXPECT_THAT(std::string(missing.status().message()), HasSubstr("absent"));
 
   const auto path = dir.path() / "tokens";
-  testing::WriteFileBytes(path, "x y z\n", 0600);
+  testing::WriteFileOrFail(path, "x y z\n", 0600);
   const auto bad = ReadTokensFile(path.string());
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(bad.status().message()), HasSubstr(path.string() + ":1:"));
@@ -108,8 +108,8 @@ class AuthServerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto tokens = dir_.path() / "tokens";
-    testing::WriteFileBytes(tokens, absl::StrCat(kReadToken, " read\n", kWriteToken, " write\n"),
-                            0600);
+    testing::WriteFileOrFail(tokens, absl::StrCat(kReadToken, " read\n", kWriteToken, " write\n"),
+                             0600);
     SecurityOptions security;
     security.tokens_file = tokens.string();
     server_ = std::make_unique<testing::SecuredServer>((dir_.path() / "db").string(), security);

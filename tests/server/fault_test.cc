@@ -19,8 +19,8 @@
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
 #include "storage/motion_store.h"
-#include "tests/server/server_process.h"
 #include "tests/server/server_test_util.h"
+#include "tests/testing/server_process.h"
 
 namespace motionq::server::testing {
 namespace {

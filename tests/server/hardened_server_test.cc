@@ -16,8 +16,8 @@
 
 #include "server/server_config.h"
 #include "tests/server/security_test_util.h"
-#include "tests/server/server_process.h"
 #include "tests/server/server_test_util.h"
+#include "tests/testing/server_process.h"
 
 namespace motionq::server::testing {
 namespace {
@@ -74,7 +74,7 @@ TEST(HardenedConfigTest, RejectsBadValuesNamingTheFlag) {
 TEST(HardenedServerTest, MotionqServerChecksTokens) {
   TempDir dir;
   const auto tokens = dir.path() / "tokens";
-  WriteFileBytes(tokens, absl::StrCat(kToken, " write\n"), 0600);
+  WriteFileOrFail(tokens, absl::StrCat(kToken, " write\n"), 0600);
   ServerOptions options = TestServerOptions((dir.path() / "motionq.db").string());
   options.security.tokens_file = tokens.string();
   auto server = MotionqServer::Start(options);

@@ -36,23 +36,6 @@ std::string ToString(const grpc::ByteBuffer& buffer) {
 
 }  // namespace
 
-std::string ReadFileBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << "cannot open " << path;
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-void WriteFileBytes(const std::filesystem::path& path, const std::string& bytes, int mode) {
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out << bytes;
-    ASSERT_TRUE(out.good()) << "cannot write " << path;
-  }
-  ASSERT_EQ(::chmod(path.c_str(), static_cast<mode_t>(mode)), 0) << path;
-}
-
 void MakeTestCerts(const std::filesystem::path& dir) {
   const std::string command = std::string("bash ") + MOTIONQ_SOURCE_DIR +
                               "/scripts/make-test-certs.sh '" + dir.string() + "'";

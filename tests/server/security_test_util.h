@@ -13,12 +13,12 @@
 
 #include "server/security.h"
 #include "server/server.h"
+#include "tests/testing/files.h"
 
 namespace motionq::server::testing {
 
-// The bytes of a file (fails the test when it cannot be read).
-std::string ReadFileBytes(const std::filesystem::path& path);
-void WriteFileBytes(const std::filesystem::path& path, const std::string& bytes, int mode);
+using ::motionq::testing::ReadFileOrFail;
+using ::motionq::testing::WriteFileOrFail;
 
 // Runs scripts/make-test-certs.sh into `dir` (see that script for the file names).
 void MakeTestCerts(const std::filesystem::path& dir);

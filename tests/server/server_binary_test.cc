@@ -5,16 +5,14 @@
 #include <grpcpp/security/credentials.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
 
 #include <chrono>
-#include <cstdio>
 #include <string>
 #include <thread>
 
 #include "storage/motion_store.h"
-#include "tests/server/server_process.h"
 #include "tests/server/server_test_util.h"
+#include "tests/testing/subprocess.h"
 
 namespace motionq::server::testing {
 namespace {
@@ -74,17 +72,13 @@ TEST(ServerBinaryTest, SigtermLetsTheInFlightUploadFinishThenExitsCleanly) {
 }
 
 TEST(ServerBinaryTest, BadFlagsExitWithUsage) {
-  const std::string binary = std::string(MOTIONQ_BIN_DIR) + "/motionq-server";
-  const std::string command = binary + " --max-upload-bytes zero 2>&1";
-  FILE* out = popen(command.c_str(), "r");
-  ASSERT_NE(out, nullptr);
-  std::string text;
-  char buffer[512];
-  while (fgets(buffer, sizeof buffer, out)) text += buffer;
-  const int status = pclose(out);
-  EXPECT_EQ(WEXITSTATUS(status), 2);
-  EXPECT_NE(text.find("--max-upload-bytes"), std::string::npos) << text;
-  EXPECT_NE(text.find("Usage: motionq-server"), std::string::npos) << text;
+  const ::motionq::testing::ProcessResult result =
+      ::motionq::testing::RunBinary("motionq-server", {"--max-upload-bytes", "zero"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("--max-upload-bytes: expected an integer"), std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("Usage: motionq-server"), std::string::npos) << result.err;
+  EXPECT_TRUE(result.out.empty()) << result.out;
 }
 
 }  // namespace

@@ -7,36 +7,9 @@
 #include <openssl/sha.h>
 #include <unistd.h>
 
-#include <atomic>
-#include <fstream>
-#include <sstream>
-
-#include "absl/strings/str_cat.h"
 #include "server/server_config.h"
 
 namespace motionq::server::testing {
-
-std::string ReadTestData(const std::string& name) {
-  const std::string path = std::string(MOTIONQ_TEST_DATA_DIR) + "/" + name;
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in) << "cannot open " << path;
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-TempDir::TempDir() {
-  static std::atomic<int> counter{0};
-  path_ = std::filesystem::temp_directory_path() /
-          absl::StrCat("motionq-server-test-", ::getpid(), "-", counter++);
-  std::filesystem::remove_all(path_);
-  std::filesystem::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ignored;
-  std::filesystem::remove_all(path_, ignored);
-}
 
 ServerOptions TestServerOptions(const std::string& db_path) {
   ServerOptions options;

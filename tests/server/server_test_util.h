@@ -15,6 +15,9 @@
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
 #include "server/server.h"
+#include "tests/testing/files.h"
+#include "tests/testing/server_process.h"
+#include "tests/testing/temp_dir.h"
 
 namespace motionq::server::testing {
 
@@ -32,21 +35,9 @@ inline constexpr SampleClip kSampleClips[] = {
     {"141_01.amc", "07.asf", "run"}, {"131_07.amc", "131.asf", "jump"},
 };
 
-// The bytes of tests/data/<name>.
-std::string ReadTestData(const std::string& name);
-
-// A folder under the system temp dir, removed with everything in it on destruction.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using ::motionq::testing::ReadTestData;
+using ::motionq::testing::ServerProcess;
+using ::motionq::testing::TempDir;
 
 // Options for a server on 127.0.0.1:0 over `db_path` with the shipped default codebook.
 ServerOptions TestServerOptions(const std::string& db_path);

@@ -72,7 +72,7 @@ class TlsTest : public ::testing::Test {
   }
 
   static std::string Cert(const std::string& name) { return (certs_->path() / name).string(); }
-  static std::string Pem(const std::string& name) { return testing::ReadFileBytes(Cert(name)); }
+  static std::string Pem(const std::string& name) { return testing::ReadFileOrFail(Cert(name)); }
 
   static TlsFiles ServerFiles(bool mutual) {
     return {Cert("server.pem"), Cert("server.key"), mutual ? Cert("ca.pem") : ""};
@@ -162,7 +162,7 @@ TEST_F(TlsTest, MutualTlsRequiresAClientCertificateFromTheClientCa) {
 
 TEST_F(TlsTest, TokensWorkOverTls) {
   const auto tokens = dir_.path() / "tokens";
-  testing::WriteFileBytes(tokens, absl::StrCat(kToken, " write\n"), 0600);
+  testing::WriteFileOrFail(tokens, absl::StrCat(kToken, " write\n"), 0600);
   SecurityOptions security;
   security.tls = ServerFiles(/*mutual=*/false);
   security.tokens_file = tokens.string();
@@ -182,7 +182,7 @@ TEST_F(TlsTest, TokensWorkOverTls) {
 // certificate and a token reaches a mutual-TLS server with tokens without per-call code.
 TEST_F(TlsTest, ClientChannelSecurityCarriesCertificatesAndToken) {
   const auto tokens = dir_.path() / "tokens";
-  testing::WriteFileBytes(tokens, absl::StrCat(kToken, " write\n"), 0600);
+  testing::WriteFileOrFail(tokens, absl::StrCat(kToken, " write\n"), 0600);
   SecurityOptions security;
   security.tls = ServerFiles(/*mutual=*/true);
   security.tokens_file = tokens.string();

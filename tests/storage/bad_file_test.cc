@@ -12,9 +12,9 @@ namespace motionq::storage {
 namespace {
 
 using ::testing::HasSubstr;
-using testing::ReadFileBytes;
+using testing::ReadFileOrFail;
 using testing::TempDir;
-using testing::WriteFileBytes;
+using testing::WriteFileOrFail;
 
 std::string RandomBytes(std::size_t size, std::uint32_t seed) {
   std::mt19937 rng(seed);
@@ -40,12 +40,12 @@ std::size_t MakeStoreWithClips(const std::string& path) {
 
 void ExpectRefusedAndUntouched(const std::string& path, absl::StatusCode code,
                                const std::string& message) {
-  const std::string before = ReadFileBytes(path);
+  const std::string before = ReadFileOrFail(path);
   auto store = MotionStore::Open(path);
   EXPECT_EQ(store.status().code(), code) << store.status();
   EXPECT_THAT(store.status().message(), HasSubstr(path));
   EXPECT_THAT(store.status().message(), HasSubstr(message));
-  EXPECT_EQ(ReadFileBytes(path), before) << "the refused file was modified";
+  EXPECT_EQ(ReadFileOrFail(path), before) << "the refused file was modified";
 }
 
 TEST(BadFileTest, RefusesATextFile) {
@@ -53,7 +53,7 @@ TEST(BadFileTest, RefusesATextFile) {
   const std::string path = dir.File("notes.txt");
   std::string text;
   for (int i = 0; i < 200; ++i) text += "this is a patient note, not a database\n";
-  WriteFileBytes(path, text);
+  WriteFileOrFail(path, text);
   ExpectRefusedAndUntouched(path, absl::StatusCode::kFailedPrecondition, "not a database");
   EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
 }
@@ -61,24 +61,24 @@ TEST(BadFileTest, RefusesATextFile) {
 TEST(BadFileTest, RefusesRandomBytesBehindTheSqliteMagic) {
   TempDir dir;
   const std::string path = dir.File("fake.db");
-  WriteFileBytes(path, std::string("SQLite format 3\0", 16) + RandomBytes(8192, 1));
-  const std::string before = ReadFileBytes(path);
+  WriteFileOrFail(path, std::string("SQLite format 3\0", 16) + RandomBytes(8192, 1));
+  const std::string before = ReadFileOrFail(path);
   auto store = MotionStore::Open(path);
   ASSERT_FALSE(store.ok());
   EXPECT_THAT(store.status().code(),
               ::testing::AnyOf(absl::StatusCode::kFailedPrecondition, absl::StatusCode::kDataLoss));
   EXPECT_THAT(store.status().message(), HasSubstr(path));
-  EXPECT_EQ(ReadFileBytes(path), before);
+  EXPECT_EQ(ReadFileOrFail(path), before);
 }
 
 TEST(BadFileTest, RefusesADatabaseWithADamagedSchemaPage) {
   TempDir dir;
   const std::string path = dir.File("motion.db");
   MakeStoreWithClips(path);
-  std::string bytes = ReadFileBytes(path);
+  std::string bytes = ReadFileOrFail(path);
   // Page 1 holds the 100-byte file header, then the root of sqlite_schema.
   bytes.replace(100, 3000, RandomBytes(3000, 2));
-  WriteFileBytes(path, bytes);
+  WriteFileOrFail(path, bytes);
   ExpectRefusedAndUntouched(path, absl::StatusCode::kDataLoss, "malformed");
 }
 
@@ -87,16 +87,16 @@ TEST(BadFileTest, DamagedDataPagesFailTheIntegrityCheckWithoutBeingRewritten) {
   const std::string path = dir.File("motion.db");
   std::size_t size = MakeStoreWithClips(path);
   ASSERT_GT(size, 100'000u);
-  std::string bytes = ReadFileBytes(path);
+  std::string bytes = ReadFileOrFail(path);
   bytes.replace(size / 2, 16384, RandomBytes(16384, 3));
-  WriteFileBytes(path, bytes);
+  WriteFileOrFail(path, bytes);
   {
     auto store = MotionStore::Open(path);
     ASSERT_TRUE(store.ok()) << store.status();  // the schema pages are intact
     absl::Status integrity = (*store)->CheckIntegrity();
     EXPECT_EQ(integrity.code(), absl::StatusCode::kDataLoss) << integrity;
   }
-  EXPECT_EQ(ReadFileBytes(path), bytes);
+  EXPECT_EQ(ReadFileOrFail(path), bytes);
 }
 
 TEST(BadFileTest, RefusesSomeoneElsesSqliteDatabase) {
@@ -116,9 +116,9 @@ TEST(BadFileTest, RefusesSomeoneElsesSqliteDatabase) {
 
 TEST(BadFileTest, RefusesADirectory) {
   TempDir dir;
-  auto store = MotionStore::Open(dir.path());
+  auto store = MotionStore::Open(dir.path().string());
   EXPECT_FALSE(store.ok());
-  EXPECT_THAT(store.status().message(), HasSubstr(dir.path()));
+  EXPECT_THAT(store.status().message(), HasSubstr(dir.path().string()));
 }
 
 }  // namespace

@@ -62,7 +62,7 @@ void WriteOut(DatabaseSnapshot& snapshot, const std::string& path) {
   EXPECT_EQ(total, snapshot.size_bytes());
   auto digest = snapshot.FinishSha256();
   ASSERT_TRUE(digest.ok()) << digest.status();
-  EXPECT_EQ(*digest, internal::Sha256Hex(testing::ReadFileBytes(path)));
+  EXPECT_EQ(*digest, internal::Sha256Hex(testing::ReadFileOrFail(path)));
 }
 
 TEST(DatabaseSnapshotTest, TakenDuringIngestHoldsEveryEarlierClipWhole) {

@@ -49,7 +49,7 @@ void SeedV1Rows(Connection& db) {
 
 TEST(SchemaTest, OpensANewFileAndAnEmptyFileAtTheLatestVersion) {
   TempDir dir;
-  testing::WriteFileBytes(dir.File("empty.db"), "");
+  testing::WriteFileOrFail(dir.File("empty.db"), "");
   for (const std::string& path : {dir.File("absent.db"), dir.File("empty.db")}) {
     auto store = MotionStore::Open(path);
     ASSERT_TRUE(store.ok()) << store.status();
@@ -137,11 +137,11 @@ TEST(SchemaTest, RefusesANewerSchemaAndLeavesTheFileAlone) {
                             std::to_string(MotionStore::LatestSchemaVersion() + 1) + ")")
                     .ok());
   }
-  const std::string before = testing::ReadFileBytes(path);
+  const std::string before = testing::ReadFileOrFail(path);
   auto store = MotionStore::Open(path);
   EXPECT_EQ(store.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(store.status().message(), HasSubstr("newer"));
-  EXPECT_EQ(testing::ReadFileBytes(path), before);
+  EXPECT_EQ(testing::ReadFileOrFail(path), before);
 }
 
 }  // namespace

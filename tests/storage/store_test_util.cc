@@ -12,18 +12,6 @@
 
 namespace motionq::storage::testing {
 
-TempDir::TempDir() {
-  std::string pattern = (std::filesystem::temp_directory_path() / "motionq-storage-XXXXXX");
-  char* made = mkdtemp(pattern.data());
-  EXPECT_NE(made, nullptr) << "mkdtemp failed";
-  path_ = pattern;
-}
-
-TempDir::~TempDir() {
-  std::error_code ignored;
-  std::filesystem::remove_all(path_, ignored);
-}
-
 ActiveStore::ActiveStore() {
   auto opened = MotionStore::Open(dir.File("motion.db"));
   EXPECT_TRUE(opened.ok()) << opened.status();
@@ -93,19 +81,6 @@ Quantization MakeQuantization(const FeatureMatrix& features, std::int64_t codebo
 NewSkeleton MakeSkeleton(const std::string& name) {
   return NewSkeleton{name, ":version 1.10\n:name " + name + "\n:root\n   order TX TY TZ RX RY RZ\n",
                      "root:tx,ty,tz,rx,ry,rz;lowerback:rx,ry,rz"};
-}
-
-std::string ReadFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-void WriteFileBytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-  ASSERT_TRUE(out.good()) << "writing " << path;
 }
 
 std::int64_t CountRows(const std::string& db_path, const std::string& table) {

@@ -1,4 +1,4 @@
-// Helpers shared by the storage tests: temporary folders, synthetic clips and raw SQL peeks.
+// Helpers shared by the storage tests: synthetic clips and raw SQL peeks.
 #ifndef MOTIONQ_TESTS_STORAGE_STORE_TEST_UTIL_H_
 #define MOTIONQ_TESTS_STORAGE_STORE_TEST_UTIL_H_
 
@@ -8,22 +8,14 @@
 #include <string>
 
 #include "storage/motion_store.h"
+#include "tests/testing/files.h"
+#include "tests/testing/temp_dir.h"
 
 namespace motionq::storage::testing {
 
-// A fresh folder under the system temp dir, removed with everything in it on destruction.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-  std::string File(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
+using ::motionq::testing::ReadFileOrFail;
+using ::motionq::testing::TempDir;
+using ::motionq::testing::WriteFileOrFail;
 
 // A clip whose every byte derives from (name, seed), so a reader can rebuild what the writer
 // meant to store and compare.
@@ -46,9 +38,6 @@ Quantization MakeQuantization(const FeatureMatrix& features, std::int64_t codebo
                               std::uint32_t salt);
 
 NewSkeleton MakeSkeleton(const std::string& name);
-
-std::string ReadFileBytes(const std::string& path);
-void WriteFileBytes(const std::string& path, const std::string& bytes);
 
 // A store in a fresh folder (file motion.db) with one skeleton and an active codebook, ready
 // for clips.

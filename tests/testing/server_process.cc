@@ -1,4 +1,4 @@
-#include "tests/server/server_process.h"
+#include "tests/testing/server_process.h"
 
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -6,13 +6,23 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <fstream>
 #include <regex>
-#include <thread>
 
-#include "server/server_config.h"
+namespace motionq::testing {
+namespace {
 
-namespace motionq::server::testing {
+using Clock = std::chrono::steady_clock;
+
+// Milliseconds from now until `end` (0 once it has passed), for poll().
+int MillisecondsUntil(Clock::time_point end) {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
+  return static_cast<int>(std::max<std::chrono::milliseconds::rep>(left.count(), 0));
+}
+
+}  // namespace
 
 ServerProcess::ServerProcess(const std::string& db_path, const std::vector<std::string>& flags,
                              bool expect_listening) {
@@ -22,7 +32,7 @@ ServerProcess::ServerProcess(const std::string& db_path, const std::vector<std::
                                    "--db",
                                    db_path,
                                    "--codebook",
-                                   DefaultCodebookPath(),
+                                   MOTIONQ_DEFAULT_CODEBOOK,
                                    "--log-level",
                                    "info"};
   args.insert(args.end(), flags.begin(), flags.end());
@@ -46,17 +56,14 @@ ServerProcess::ServerProcess(const std::string& db_path, const std::vector<std::
   if (!expect_listening) return;
 
   const std::regex listening("listening on (127\\.0\\.0\\.1:[0-9]+)");
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < end) {
+  const Clock::time_point end = Clock::now() + std::chrono::seconds(60);
+  while (true) {
     std::smatch match;
     if (std::regex_search(log_, match, listening)) {
       address_ = match[1];
       return;
     }
-    if (!ReadSome(100) && waitpid(pid_, nullptr, WNOHANG) == pid_) {
-      pid_ = -1;
-      break;
-    }
+    if (Clock::now() >= end || ReadSome(MillisecondsUntil(end)) == Read::kEnd) break;
   }
   ADD_FAILURE() << "motionq-server did not report its address; log:\n" << log_;
 }
@@ -70,9 +77,19 @@ ServerProcess::~ServerProcess() {
 }
 
 const std::string& ServerProcess::log() {
-  while (ReadSome(0)) {
+  while (ReadSome(0) == Read::kData) {
   }
   return log_;
+}
+
+bool ServerProcess::WaitForLog(const std::string& text, std::chrono::milliseconds timeout) {
+  const Clock::time_point end = Clock::now() + timeout;
+  while (log_.find(text) == std::string::npos) {
+    if (Clock::now() >= end || ReadSome(MillisecondsUntil(end)) == Read::kEnd) {
+      return log().find(text) != std::string::npos;
+    }
+  }
+  return true;
 }
 
 void ServerProcess::Signal(int signal_number) {
@@ -80,17 +97,17 @@ void ServerProcess::Signal(int signal_number) {
 }
 
 int ServerProcess::WaitForExit(std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (pid_ > 0 && std::chrono::steady_clock::now() < end) {
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      log();
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    ReadSome(20);  // keep the pipe drained so the server never blocks on its log
+  if (pid_ <= 0) return -1;
+  // The server's output ends when it exits; reading it also keeps the pipe drained, so the
+  // server never blocks on its log meanwhile.
+  const Clock::time_point end = Clock::now() + timeout;
+  while (ReadSome(MillisecondsUntil(end)) != Read::kEnd) {
+    if (Clock::now() >= end) return -1;
   }
-  return -1;
+  int status = 0;
+  if (waitpid(pid_, &status, 0) != pid_) return -1;
+  pid_ = -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 long ServerProcess::ResidentKib() const {
@@ -107,15 +124,21 @@ long ServerProcess::ResidentKib() const {
   return -1;
 }
 
-bool ServerProcess::ReadSome(int timeout_ms) {
-  if (log_fd_ < 0) return false;
+ServerProcess::Read ServerProcess::ReadSome(int timeout_ms) {
+  if (log_fd_ < 0) return Read::kEnd;
   pollfd fd{log_fd_, POLLIN, 0};
-  if (poll(&fd, 1, timeout_ms) <= 0) return false;
+  const int ready = poll(&fd, 1, timeout_ms);
+  if (ready < 0) return errno == EINTR ? Read::kTimeout : Read::kEnd;
+  if (ready == 0) return Read::kTimeout;
   char buffer[4096];
   const ssize_t n = read(log_fd_, buffer, sizeof buffer);
-  if (n <= 0) return false;
+  if (n <= 0) {
+    close(log_fd_);
+    log_fd_ = -1;
+    return Read::kEnd;
+  }
   log_.append(buffer, static_cast<std::size_t>(n));
-  return true;
+  return Read::kData;
 }
 
-}  // namespace motionq::server::testing
+}  // namespace motionq::testing

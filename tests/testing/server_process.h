@@ -1,10 +1,10 @@
 // A motionq-server child process for the tests that need the real binary (server and client
 // tests alike): started on 127.0.0.1:0 with the given database, the default codebook, log level
-// info and the given flags; its stdout and stderr are collected until it reports
-// "listening on HOST:PORT". Failures are GoogleTest failures. Destruction kills it (SIGKILL) if
-// it is still running. Not thread-safe.
-#ifndef MOTIONQ_TESTS_SERVER_SERVER_PROCESS_H_
-#define MOTIONQ_TESTS_SERVER_SERVER_PROCESS_H_
+// info and the given flags; its stdout and stderr are collected as it writes them. The
+// constructor waits until it reports "listening on HOST:PORT". Failures are GoogleTest
+// failures. Destruction kills it (SIGKILL) if it is still running. Not thread-safe.
+#ifndef MOTIONQ_TESTS_TESTING_SERVER_PROCESS_H_
+#define MOTIONQ_TESTS_TESTING_SERVER_PROCESS_H_
 
 #include <sys/types.h>
 
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace motionq::server::testing {
+namespace motionq::testing {
 
 class ServerProcess {
  public:
@@ -31,6 +31,9 @@ class ServerProcess {
   pid_t pid() const { return pid_; }
   // Everything the server wrote to stdout and stderr so far.
   const std::string& log();
+  // Waits until the log holds `text` (true), or until `timeout` passes or the server closes
+  // its output (false).
+  bool WaitForLog(const std::string& text, std::chrono::milliseconds timeout);
 
   void Signal(int signal_number);
   // The exit status (128 + signal for a signal), or -1 if it has not exited within `timeout`.
@@ -39,7 +42,9 @@ class ServerProcess {
   long ResidentKib() const;
 
  private:
-  bool ReadSome(int timeout_ms);
+  enum class Read { kData, kTimeout, kEnd };
+  // Appends what the server writes within `timeout_ms` (0: what is there already) to log_.
+  Read ReadSome(int timeout_ms);
 
   pid_t pid_ = -1;
   int log_fd_ = -1;
@@ -47,6 +52,6 @@ class ServerProcess {
   std::string log_;
 };
 
-}  // namespace motionq::server::testing
+}  // namespace motionq::testing
 
-#endif  // MOTIONQ_TESTS_SERVER_SERVER_PROCESS_H_
+#endif  // MOTIONQ_TESTS_TESTING_SERVER_PROCESS_H_

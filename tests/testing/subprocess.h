@@ -1,0 +1,29 @@
+// Running the built binaries (MOTIONQ_BIN_DIR) as child processes, for the tests of the command
+// lines. Failures to start one are GoogleTest failures. Not thread-safe.
+#ifndef MOTIONQ_TESTS_TESTING_SUBPROCESS_H_
+#define MOTIONQ_TESTS_TESTING_SUBPROCESS_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace motionq::testing {
+
+struct ProcessResult {
+  int exit_code = -1;  // 128 + signal for a process a signal ended
+  std::string out;
+  std::string err;
+};
+
+// Runs MOTIONQ_BIN_DIR/`binary` with `args` until it exits. Its stdin is /dev/null (so its
+// stdout is never a terminal); its environment is the test's without any MOTIONQ_* variable,
+// plus `env`.
+ProcessResult RunBinary(const std::string& binary, const std::vector<std::string>& args,
+                        const std::map<std::string, std::string>& env = {});
+
+// A loopback port that was free a moment ago (bound to 0, then released).
+int PickFreePort();
+
+}  // namespace motionq::testing
+
+#endif  // MOTIONQ_TESTS_TESTING_SUBPROCESS_H_
