@@ -565,21 +565,22 @@ int Run(const Flags& flags) {
   };
 
   // The same searches straight on the engine: what the server adds to gRPC's own cost.
-  const auto engine_search = [&](Rerank rerank) -> Call {
+  const auto engine_search = [&](search::Rerank rerank) -> Call {
     return [&, rerank](std::mt19937& random) {
       engine::SearchParams params;
-      params.rerank = rerank;
+      params.options.rerank = rerank;
       auto result = (*server)->engine().SearchById(
           std::uniform_int_distribution<std::int64_t>(1, clip_count)(random), params);
       return result.ok() && result->hits.size() == 10;
     };
   };
   std::printf("\n%d clips indexed; top_k 10, chi-square\n", static_cast<int>(clip_count));
-  std::printf("%-52s %9s %9s\n", "in-process engine::MotionEngine::SearchById (no gRPC)", "p50 us",
+  std::printf("%-52s %9s %9s\n", "in-process MotionEngine::SearchById (no gRPC)", "p50 us",
               "p99 us");
   const int rounds = std::max(1, static_cast<int>(flags.seconds + 0.5));
   const std::vector<Latency> in_process =
-      MeasureLatencies({engine_search(Rerank::kNone), engine_search(Rerank::kDtwFeatures)},
+      MeasureLatencies({engine_search(search::Rerank::kNone),
+                        engine_search(search::Rerank::kDtwFeatures)},
                        flags.latency_calls, rounds);
   std::printf("  %-50s %9.0f %9.0f\n", "histogram only", in_process[0].p50_us,
               in_process[0].p99_us);

@@ -17,14 +17,9 @@ namespace motionq::engine {
 namespace {
 
 using search::IndexedClipInfo;
-using search::IndexHit;
-using search::IndexSearch;
 
 constexpr std::size_t kMaxNameBytes = 256;
 constexpr double kMaxFps = 10000;
-// The re-ranking settings of the evaluated default configuration (core/README.md).
-constexpr DtwOptions kRerankDtw = RetrievalOptions{}.dtw;
-constexpr int kRerankCandidates = RetrievalOptions{}.candidates;
 
 absl::Status Annotate(const absl::Status& status, std::string_view context) {
   return absl::Status(status.code(), absl::StrCat(std::string(context), ": ", status.message()));
@@ -53,15 +48,16 @@ absl::Status ValidateClipLabels(const ClipLabels& labels) {
 namespace {
 
 IndexedClipInfo InfoOf(std::int64_t clip_id, storage::ClipMetadata metadata,
-                       const Histogram& histogram,
-                       std::shared_ptr<const FeatureMatrix> normalised_features) {
+                       const Histogram& histogram, std::vector<FeaturePoint> normalised_features,
+                       std::vector<Symbol> symbols) {
   return {clip_id,
           std::move(metadata.name),
           std::move(metadata.label),
           std::move(metadata.subject),
           std::move(metadata.tags),
           histogram,
-          std::move(normalised_features)};
+          std::move(normalised_features),
+          std::move(symbols)};
 }
 
 std::int64_t FileSizeOrZero(const std::string& path) {
@@ -208,20 +204,21 @@ absl::Status MotionEngine::ReloadIndex() {
 absl::Status MotionEngine::ReloadIndexLocked() {
   MOTIONQ_ASSIGN_OR_RETURN(storage::ActiveIndex active, store_->LoadActiveIndex());
   const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
-  std::unordered_map<std::int64_t, std::shared_ptr<const FeatureMatrix>> features;
+  std::unordered_map<std::int64_t, std::vector<FeaturePoint>> features;
   features.reserve(active.clips.size());
-  MOTIONQ_RETURN_IF_ERROR(
-      store_->ForEachFeatures([&](std::int64_t clip_id, const FeatureMatrix& clip_features) {
-        features.emplace(clip_id, std::make_shared<const FeatureMatrix>(
-                                      codebook->codebook.Normalise(clip_features)));
-        return absl::OkStatus();
-      }));
+  MOTIONQ_RETURN_IF_ERROR(store_->ForEachFeatures([&](std::int64_t clip_id,
+                                                      const FeatureMatrix& clip_features) {
+    features.emplace(clip_id, search::ToFeaturePoints(codebook->codebook.Normalise(clip_features)));
+    return absl::OkStatus();
+  }));
   std::vector<IndexedClipInfo> clips;
   clips.reserve(active.clips.size());
   for (storage::IndexedClip& indexed : active.clips) {
     auto clip_features = features.find(indexed.clip.id);
     clips.push_back(InfoOf(indexed.clip.id, std::move(indexed.clip.metadata), indexed.histogram,
-                           clip_features == features.end() ? nullptr : clip_features->second));
+                           clip_features == features.end() ? std::vector<FeaturePoint>()
+                                                           : std::move(clip_features->second),
+                           RunLengthDecode(indexed.runs)));
   }
   index_.Reset(active.codebook_version, std::move(clips));
   return absl::OkStatus();
@@ -358,9 +355,9 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
     stored.histogram = existing.histogram;
     return stored;
   }
-  index_.Upsert(InfoOf(
-      put.id, std::move(new_clip.metadata), clip.quantized.histogram,
-      std::make_shared<const FeatureMatrix>(codebook->codebook.Normalise(new_clip.features))));
+  index_.Upsert(InfoOf(put.id, std::move(new_clip.metadata), clip.quantized.histogram,
+                       search::ToFeaturePoints(codebook->codebook.Normalise(new_clip.features)),
+                       clip.quantized.symbols));
   stored.runs = std::move(clip.quantized.runs);
   stored.histogram = clip.quantized.histogram;
   return stored;
@@ -429,91 +426,41 @@ absl::Status MotionEngine::DeleteClip(std::int64_t clip_id) {
 
 absl::StatusOr<SearchResult> MotionEngine::SearchById(std::int64_t clip_id,
                                                       const SearchParams& params) {
-  const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
   const std::shared_ptr<const IndexedClipInfo> query = index_.Find(clip_id);
   if (!query) return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
-  std::vector<SymbolRun> runs;
-  if (params.rerank == Rerank::kDtwSymbols) {
-    MOTIONQ_ASSIGN_OR_RETURN(storage::Quantization quantization,
-                             store_->GetQuantization(clip_id, codebook->version));
-    runs = std::move(quantization.runs);
-  }
   std::optional<std::int64_t> exclude;
   if (!params.include_self) exclude = clip_id;
-  MOTIONQ_ASSIGN_OR_RETURN(SearchResult result, Search(query->histogram, std::move(runs),
-                                                       query->features, exclude, params, codebook));
-  result.query_runs.clear();  // reported for examples only; a stored clip has GetClip
-  return result;
+  // The query runs are reported for examples only; a stored clip has GetClip.
+  return Search({query->histogram, query->features, query->symbols}, exclude, params,
+                index_.codebook_version());
 }
 
 absl::StatusOr<SearchResult> MotionEngine::SearchByExample(const AssembledClip& example,
                                                            const SearchParams& params) {
   std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
-  auto normalised =
-      std::make_shared<const FeatureMatrix>(codebook->codebook.Normalise(example.features));
-  if (codebook->version != example.codebook->version) {
-    // Switched while the example streamed in: quantize it the way the index now is.
-    QuantizedClip quantized = QuantizeFeatures(codebook->codebook, example.features);
-    return Search(quantized.histogram, std::move(quantized.runs), std::move(normalised),
-                  std::nullopt, params, codebook);
-  }
-  return Search(example.quantized.histogram, example.quantized.runs, std::move(normalised),
-                std::nullopt, params, codebook);
+  const std::vector<FeaturePoint> normalised =
+      search::ToFeaturePoints(codebook->codebook.Normalise(example.features));
+  // Switched while the example streamed in: quantize it the way the index now is.
+  const QuantizedClip quantized = codebook->version == example.codebook->version
+                                      ? example.quantized
+                                      : QuantizeFeatures(codebook->codebook, example.features);
+  MOTIONQ_ASSIGN_OR_RETURN(SearchResult result,
+                           Search({quantized.histogram, normalised, quantized.symbols},
+                                  std::nullopt, params, codebook->version));
+  result.query_runs = quantized.runs;
+  return result;
 }
 
-absl::StatusOr<SearchResult> MotionEngine::Search(
-    const Histogram& query, std::vector<SymbolRun> query_runs,
-    std::shared_ptr<const FeatureMatrix> query_features, std::optional<std::int64_t> exclude,
-    const SearchParams& params, std::shared_ptr<const ActiveCodebook> codebook) {
+absl::StatusOr<SearchResult> MotionEngine::Search(const search::SearchQuery& query,
+                                                  std::optional<std::int64_t> exclude,
+                                                  const SearchParams& params,
+                                                  std::int64_t codebook_version) {
+  search::SearchOptions options = params.options;
+  options.exclude = exclude;
   SearchResult result;
-  result.codebook_version = codebook->version;
-  result.query_histogram = query;
-
-  IndexSearch search{query, params.k, params.metric, params.filter, exclude};
-  if (params.rerank == Rerank::kNone) {
-    for (IndexHit& hit : index_.Search(search)) {
-      result.hits.push_back({std::move(hit.clip), hit.distance, hit.distance});
-    }
-    result.query_runs = std::move(query_runs);
-    return result;
-  }
-
-  search.k = std::max(params.k,
-                      params.rerank_candidates > 0 ? params.rerank_candidates : kRerankCandidates);
-  std::vector<IndexHit> candidates = index_.Search(search);
-
-  // The candidates that can be re-scored, with what DTW compares; features are shared with the
-  // index, symbols read from the store.
-  std::vector<Neighbor> rescored;
-  std::vector<IndexHit*> hit_of;
-  std::vector<std::vector<Symbol>> symbols_of;
-  for (IndexHit& candidate : candidates) {
-    if (params.rerank == Rerank::kDtwFeatures) {
-      if (!candidate.clip->features) continue;
-    } else {
-      auto quantization = store_->GetQuantization(candidate.clip->clip_id, codebook->version);
-      if (absl::IsNotFound(quantization.status())) continue;  // deleted meanwhile
-      if (!quantization.ok()) return quantization.status();
-      symbols_of.push_back(RunLengthDecode(quantization->runs));
-    }
-    rescored.push_back({candidate.clip->clip_id, candidate.distance});
-    hit_of.push_back(&candidate);
-  }
-  const std::vector<Symbol> query_symbols =
-      params.rerank == Rerank::kDtwSymbols ? RunLengthDecode(query_runs) : std::vector<Symbol>();
-  const auto dtw_distance = [&](std::size_t candidate, const DtwOptions& dtw) {
-    if (params.rerank == Rerank::kDtwSymbols) {
-      return DtwDistance(query_symbols, symbols_of[candidate], dtw);
-    }
-    return query_features ? DtwDistance(*query_features, *hit_of[candidate]->clip->features, dtw)
-                          : std::numeric_limits<double>::infinity();
-  };
-  for (const RescoredCandidate& reranked :
-       RerankByDtw(rescored, dtw_distance, params.k, kRerankDtw)) {
-    IndexHit& candidate = *hit_of[reranked.candidate];
-    result.hits.push_back({std::move(candidate.clip), reranked.distance, candidate.distance});
-  }
-  result.query_runs = std::move(query_runs);
+  result.codebook_version = codebook_version;
+  result.query_histogram = query.histogram;
+  MOTIONQ_ASSIGN_OR_RETURN(result.hits, index_.Search(query, options));
   return result;
 }
 

@@ -37,10 +37,10 @@
 #include "core/codebook.h"
 #include "core/histogram_distance.h"
 #include "core/quantization.h"
-#include "core/retrieval.h"
 #include "core/skeleton.h"
 #include "engine/internal/amc_encoding_thread.h"
 #include "search/clip_index.h"
+#include "search/query.h"
 #include "storage/database_snapshot.h"
 #include "storage/motion_store.h"
 #include "storage/raw_amc_reader.h"
@@ -150,25 +150,15 @@ struct ClipListing {
 };
 
 struct SearchParams {
-  int k = 10;
-  HistogramMetric metric = HistogramMetric::kChiSquare;
-  Rerank rerank = Rerank::kDtwFeatures;
-  int rerank_candidates = 0;  // at least k; 0 = the evaluated default, 16
-  search::IndexFilter filter;
-  bool include_self = false;  // SearchById only
-};
-
-struct SearchHitResult {
-  std::shared_ptr<const search::IndexedClipInfo> clip;  // never null
-  double distance = 0;            // histogram distance, or DTW cost when re-ranked
-  double histogram_distance = 0;  // always the histogram distance
+  search::SearchOptions options;  // SearchById sets `exclude` from include_self
+  bool include_self = false;      // SearchById only
 };
 
 struct SearchResult {
   std::int64_t codebook_version = 0;
   Histogram query_histogram{};
   std::vector<SymbolRun> query_runs;
-  std::vector<SearchHitResult> hits;
+  std::vector<search::SearchHit> hits;
 };
 
 struct TrainParams {
@@ -278,12 +268,9 @@ class MotionEngine {
   absl::Status ReloadIndexLocked();
   absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> Resolve(std::string_view asf_text,
                                                                   std::int64_t id);
-  // `query_features` are normalised under `codebook`; null when the query has none.
-  absl::StatusOr<SearchResult> Search(const Histogram& query, std::vector<SymbolRun> query_runs,
-                                      std::shared_ptr<const FeatureMatrix> query_features,
+  absl::StatusOr<SearchResult> Search(const search::SearchQuery& query,
                                       std::optional<std::int64_t> exclude,
-                                      const SearchParams& params,
-                                      std::shared_ptr<const ActiveCodebook> codebook);
+                                      const SearchParams& params, std::int64_t codebook_version);
 
   const EngineOptions options_;
   std::unique_ptr<storage::MotionStore> store_;

@@ -1,10 +1,26 @@
-# The search library: the in-memory clip index and nearest-neighbour queries over it. No gRPC,
-# no SQLite.
+# The search library: the in-memory clip index and nearest-neighbour queries over it (histogram
+# k-NN, exact and approximate DTW). No gRPC, no SQLite.
 motionq_library(search
   SRCS
     clip_index.cc
+    internal/batch_dtw.cc
+    indexed_clip.cc
+    internal/exact_dtw_search.cc
+    internal/range_boxes.cc
+    internal/segment_summaries.cc
+    query.cc
   DEPS
     motionq::core
+    motionq::option_names
     absl::status
     absl::statusor
     absl::strings)
+# The summary kernel's square roots vectorise only without errno (its arguments are never
+# negative). The batched DTW must round exactly as core/dtw.cc does (built the same way): no FMA
+# contraction.
+set_source_files_properties(internal/segment_summaries.cc PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno")
+# batch_dtw.cc's kernels pass vectors between always-inlined helpers, which GCC notes (-Wpsabi)
+# though no such call remains.
+set_source_files_properties(internal/batch_dtw.cc PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")

@@ -1,19 +1,47 @@
 #include "search/clip_index.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <mutex>
 
-namespace motionq::search {
+#include "absl/strings/str_cat.h"
+#include "core/histogram_distance.h"
+#include "search/internal/exact_dtw_search.h"
 
-bool IndexFilter::Matches(const IndexedClipInfo& clip) const {
-  if (label && clip.label != *label) return false;
-  if (subject && clip.subject != *subject) return false;
-  for (const auto& wanted : tags) {
-    if (std::find(clip.tags.begin(), clip.tags.end(), wanted) == clip.tags.end()) return false;
-  }
-  return true;
+namespace motionq::search {
+namespace {
+
+// Rows are floats: the query is rounded the same way, so a clip's own histogram is at distance
+// exactly 0.
+Histogram AsStored(const Histogram& histogram) {
+  Histogram rounded;
+  for (int bin = 0; bin < kSymbolCount; ++bin) rounded[bin] = static_cast<float>(histogram[bin]);
+  return rounded;
 }
+
+absl::Status Validate(const SearchQuery& query, const SearchOptions& options) {
+  if (options.k < 1 || options.k > kMaxK) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("k must be between 1 and ", kMaxK, ", not ", options.k));
+  }
+  if (!(options.band_fraction >= 0 && options.band_fraction <= 1)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the DTW band must be between 0 and 1, not ", options.band_fraction));
+  }
+  if (options.candidates < 0) {
+    return absl::InvalidArgumentError("the number of candidates cannot be negative");
+  }
+  if (options.rerank == Rerank::kDtwFeatures && query.features.empty()) {
+    return absl::InvalidArgumentError("the query has no window features to compare by DTW");
+  }
+  if (options.rerank == Rerank::kDtwSymbols && query.symbols.empty()) {
+    return absl::InvalidArgumentError("the query has no symbols to compare by DTW");
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
 
 std::shared_lock<std::shared_mutex> ClipIndex::ReaderLock() const {
   { std::lock_guard gate(writer_gate_); }
@@ -25,6 +53,7 @@ void ClipIndex::Reset(std::int64_t codebook_version, std::vector<IndexedClipInfo
   std::unique_lock lock(mutex_);
   codebook_version_ = codebook_version;
   histograms_ = HistogramIndex();
+  summaries_.Clear();
   clips_.clear();
   clips_.reserve(clips.size());
   // In id order, each histogram is appended.
@@ -38,6 +67,7 @@ void ClipIndex::UpsertLocked(IndexedClipInfo clip) {
   const std::int64_t id = clip.clip_id;
   histograms_.Remove(id).IgnoreError();               // NotFound for a new clip: nothing to replace
   histograms_.Add(id, clip.histogram).IgnoreError();  // finite (quantized), and absent now
+  summaries_.Add(id, clip.features, clip.symbols);
   clips_.insert_or_assign(id, std::make_shared<const IndexedClipInfo>(std::move(clip)));
 }
 
@@ -52,6 +82,7 @@ bool ClipIndex::Remove(std::int64_t clip_id) {
   std::unique_lock lock(mutex_);
   if (clips_.erase(clip_id) == 0) return false;
   histograms_.Remove(clip_id).IgnoreError();  // present: it mirrors `clips_`
+  summaries_.Remove(clip_id);
   return true;
 }
 
@@ -62,23 +93,89 @@ std::shared_ptr<const IndexedClipInfo> ClipIndex::Find(std::int64_t clip_id) con
   return it->second;
 }
 
-std::vector<IndexHit> ClipIndex::Search(const IndexSearch& search) const {
-  // Rows are floats: round the query the same way so that a clip's own histogram is at
-  // distance exactly 0.
-  Histogram query;
-  for (int bin = 0; bin < kSymbolCount; ++bin) query[bin] = static_cast<float>(search.query[bin]);
-
+absl::StatusOr<std::vector<SearchHit>> ClipIndex::Search(const SearchQuery& query,
+                                                         const SearchOptions& options,
+                                                         SearchStats* stats) const {
+  if (absl::Status status = Validate(query, options); !status.ok()) return status;
   std::shared_lock lock = ReaderLock();
+  if (options.rerank == Rerank::kNone) return HistogramSearch(query, options, options.k);
+  return DtwSearch(query, options, stats);
+}
+
+std::vector<SearchHit> ClipIndex::HistogramSearch(const SearchQuery& query,
+                                                  const SearchOptions& options, int k) const {
   std::function<bool(std::int64_t)> admit;
-  if (!search.filter.empty()) {
-    admit = [&](std::int64_t id) { return search.filter.Matches(*clips_.at(id)); };
+  if (!options.filter.empty()) {
+    admit = [&](std::int64_t id) { return options.filter.Matches(*clips_.at(id)); };
   }
   const std::vector<Neighbor> neighbors =
-      histograms_.Search(query, search.k, search.metric, search.exclude, admit);
-  std::vector<IndexHit> hits;
+      histograms_.Search(AsStored(query.histogram), k, options.metric, options.exclude, admit);
+  std::vector<SearchHit> hits;
   hits.reserve(neighbors.size());
   for (const Neighbor& neighbor : neighbors) {
-    hits.push_back({clips_.at(neighbor.id), neighbor.distance});
+    hits.push_back({clips_.at(neighbor.id), neighbor.distance, neighbor.distance});
+  }
+  return hits;
+}
+
+std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const SearchOptions& options,
+                                            SearchStats* stats) const {
+  const bool symbols = options.rerank == Rerank::kDtwSymbols;
+  std::vector<internal::ScreenedClip> screened;
+  std::unordered_map<std::int64_t, double> histogram_distance;
+  if (options.candidates > 0) {
+    // Approximate: the nearest by histogram, in that order (so the k-th distance falls early).
+    for (const SearchHit& hit :
+         HistogramSearch(query, options, std::max(options.k, options.candidates))) {
+      screened.push_back({0.0f, hit.clip->clip_id});
+      histogram_distance.emplace(hit.clip->clip_id, hit.histogram_distance);
+    }
+  } else {
+    screened.reserve(summaries_.size());
+    if (symbols) {
+      summaries_.SymbolBounds(query.symbols, options.band_fraction, screened);
+    } else {
+      summaries_.FeatureBounds(query.features, options.band_fraction, screened);
+    }
+  }
+  // Clips the search may rank: not excluded, passing the filter (the approximate candidates
+  // already do).
+  const auto admitted = [&](std::int64_t id) -> const IndexedClipInfo* {
+    if (options.exclude == id) return nullptr;
+    const IndexedClipInfo& clip = *clips_.at(id);
+    if (options.candidates == 0 && !options.filter.Matches(clip)) return nullptr;
+    return &clip;
+  };
+  std::vector<Neighbor> neighbors;
+  if (symbols) {
+    neighbors = internal::ExactDtwSearch<Symbol>(
+        query.symbols, screened, options.k, options.band_fraction,
+        [&](std::int64_t id) {
+          const IndexedClipInfo* clip = admitted(id);
+          return clip ? std::span<const Symbol>(clip->symbols) : std::span<const Symbol>();
+        },
+        options.threads, stats);
+  } else {
+    neighbors = internal::ExactDtwSearch<FeaturePoint>(
+        query.features, screened, options.k, options.band_fraction,
+        [&](std::int64_t id) {
+          const IndexedClipInfo* clip = admitted(id);
+          return clip ? std::span<const FeaturePoint>(clip->features)
+                      : std::span<const FeaturePoint>();
+        },
+        options.threads, stats);
+  }
+  const Histogram stored_query = AsStored(query.histogram);
+  std::vector<SearchHit> hits;
+  hits.reserve(neighbors.size());
+  for (const Neighbor& neighbor : neighbors) {
+    std::shared_ptr<const IndexedClipInfo> clip = clips_.at(neighbor.id);
+    auto known = histogram_distance.find(neighbor.id);
+    const double histogram =
+        known != histogram_distance.end()
+            ? known->second
+            : HistogramDistance(stored_query, AsStored(clip->histogram), options.metric);
+    hits.push_back({std::move(clip), neighbor.distance, histogram});
   }
   return hits;
 }

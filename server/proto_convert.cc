@@ -4,13 +4,15 @@
 #include <charconv>
 
 #include "absl/strings/str_cat.h"
+#include "util/status.h"
 #include "google/protobuf/util/time_util.h"
 
 namespace motionq::server {
 namespace {
 
 constexpr int kDefaultTopK = 10;
-constexpr int kMaxTopK = 1000;
+// More candidates than this cost more than an exact search.
+constexpr std::uint32_t kMaxRerankCandidates = 100000;
 
 }  // namespace
 
@@ -52,7 +54,7 @@ void ToProto(const engine::ClipDetails& clip, v1::ClipSummary* proto) {
 void ToProto(const engine::SearchResult& result, const engine::SearchParams& params,
              v1::SearchResponse* proto) {
   proto->mutable_hits()->Reserve(static_cast<int>(result.hits.size()));
-  for (const engine::SearchHitResult& hit : result.hits) {
+  for (const search::SearchHit& hit : result.hits) {
     v1::SearchHit* out = proto->add_hits();
     out->set_clip_id(hit.clip->clip_id);
     out->set_name(hit.clip->name);
@@ -62,8 +64,8 @@ void ToProto(const engine::SearchResult& result, const engine::SearchParams& par
     ToProto(hit.clip->histogram, out->mutable_histogram());
   }
   ToProto(result.query_histogram, proto->mutable_query_histogram());
-  proto->set_metric(MetricToProto(params.metric));
-  proto->set_rerank(RerankToProto(params.rerank));
+  proto->set_metric(MetricToProto(params.options.metric));
+  proto->set_rerank(RerankToProto(params.options.rerank));
   proto->set_codebook_version(result.codebook_version);
   ToProto(result.query_runs, proto->mutable_query_symbols());
 }
@@ -121,27 +123,27 @@ v1::Metric MetricToProto(HistogramMetric metric) {
   return v1::METRIC_UNSPECIFIED;
 }
 
-absl::StatusOr<Rerank> RerankFromProto(v1::Rerank rerank) {
+absl::StatusOr<search::Rerank> RerankFromProto(v1::Rerank rerank) {
   switch (rerank) {
     case v1::RERANK_NONE:
-      return Rerank::kNone;
+      return search::Rerank::kNone;
     case v1::RERANK_UNSPECIFIED:
     case v1::RERANK_DTW_FEATURES:
-      return Rerank::kDtwFeatures;
+      return search::Rerank::kDtwFeatures;
     case v1::RERANK_DTW_SYMBOLS:
-      return Rerank::kDtwSymbols;
+      return search::Rerank::kDtwSymbols;
     default:
       return absl::InvalidArgumentError(absl::StrCat("unknown rerank ", static_cast<int>(rerank)));
   }
 }
 
-v1::Rerank RerankToProto(Rerank rerank) {
+v1::Rerank RerankToProto(search::Rerank rerank) {
   switch (rerank) {
-    case Rerank::kNone:
+    case search::Rerank::kNone:
       return v1::RERANK_NONE;
-    case Rerank::kDtwFeatures:
+    case search::Rerank::kDtwFeatures:
       return v1::RERANK_DTW_FEATURES;
-    case Rerank::kDtwSymbols:
+    case search::Rerank::kDtwSymbols:
       return v1::RERANK_DTW_SYMBOLS;
   }
   return v1::RERANK_UNSPECIFIED;
@@ -149,18 +151,22 @@ v1::Rerank RerankToProto(Rerank rerank) {
 
 absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptions& options) {
   engine::SearchParams params;
-  params.k = options.top_k() == 0
+  search::SearchOptions& search = params.options;
+  search.k = options.top_k() == 0
                  ? kDefaultTopK
-                 : static_cast<int>(std::min<std::uint32_t>(options.top_k(), kMaxTopK));
-  auto metric = MetricFromProto(options.metric());
-  if (!metric.ok()) return metric.status();
-  params.metric = *metric;
-  auto rerank = RerankFromProto(options.rerank());
-  if (!rerank.ok()) return rerank.status();
-  params.rerank = *rerank;
-  params.rerank_candidates =
-      static_cast<int>(std::min<std::uint32_t>(options.rerank_candidates(), kMaxTopK));
-  params.filter = IndexFilterFromProto(options.filter());
+                 : static_cast<int>(std::min<std::uint32_t>(options.top_k(), search::kMaxK));
+  MOTIONQ_ASSIGN_OR_RETURN(search.metric, MetricFromProto(options.metric()));
+  MOTIONQ_ASSIGN_OR_RETURN(search.rerank, RerankFromProto(options.rerank()));
+  search.candidates =
+      static_cast<int>(std::min<std::uint32_t>(options.rerank_candidates(), kMaxRerankCandidates));
+  if (options.band() != 0) {
+    if (!(options.band() > 0 && options.band() <= 1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("band must be in (0, 1], or 0 for the default, not ", options.band()));
+    }
+    search.band_fraction = options.band();
+  }
+  search.filter = IndexFilterFromProto(options.filter());
   params.include_self = options.include_self();
   return params;
 }

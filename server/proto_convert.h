@@ -11,12 +11,12 @@
 
 #include "absl/status/statusor.h"
 #include "core/histogram_distance.h"
-#include "core/retrieval.h"
 #include "core/symbol.h"
 #include "engine/motion_engine.h"
 #include "motionq/v1/common.pb.h"
 #include "motionq/v1/query.pb.h"
 #include "search/clip_index.h"
+#include "search/query.h"
 #include "storage/motion_store.h"
 
 namespace motionq::server {
@@ -34,8 +34,8 @@ search::IndexFilter IndexFilterFromProto(const v1::ClipFilter& filter);
 
 absl::StatusOr<HistogramMetric> MetricFromProto(v1::Metric metric);
 v1::Metric MetricToProto(HistogramMetric metric);
-absl::StatusOr<Rerank> RerankFromProto(v1::Rerank rerank);
-v1::Rerank RerankToProto(Rerank rerank);
+absl::StatusOr<search::Rerank> RerankFromProto(v1::Rerank rerank);
+v1::Rerank RerankToProto(search::Rerank rerank);
 
 // Defaults and caps applied: top_k 0 -> 10, at most 1000.
 absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptions& options);

@@ -793,7 +793,7 @@ absl::StatusOr<ActiveIndex> MotionStore::LoadActiveIndex() {
           // CROSS JOIN keeps clips as the outer loop: one sequential scan of clips plus one
           // primary-key probe into quantizations per clip, and rows already in id order.
           db.Prepare(absl::StrCat("SELECT ", kClipColumns,
-                                  ", q.histogram FROM clips CROSS JOIN quantizations AS q ON "
+                                  ", q.histogram, q.runs FROM clips CROSS JOIN quantizations AS q ON "
                                   "q.clip_id = clips.id AND q.codebook_version = ? "
                                   "ORDER BY clips.id")));
       select->BindInt64(1, *active);
@@ -804,6 +804,8 @@ absl::StatusOr<ActiveIndex> MotionStore::LoadActiveIndex() {
         clip.clip = ReadClipRow(*select);
         MOTIONQ_ASSIGN_OR_RETURN(clip.histogram,
                                  internal::DecodeHistogram(select->ColumnBlob(kClipColumnCount)));
+        MOTIONQ_ASSIGN_OR_RETURN(clip.runs,
+                                 internal::DecodeRuns(select->ColumnBlob(kClipColumnCount + 1)));
       }
     }
     MOTIONQ_RETURN_IF_ERROR(

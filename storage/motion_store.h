@@ -142,7 +142,9 @@ struct CodebookRecord {
 // What the server needs to build its in-memory search index, in one consistent snapshot.
 struct IndexedClip {
   ClipRecord clip;
-  Histogram histogram{};  // under ActiveIndex::codebook_version
+  // Under ActiveIndex::codebook_version.
+  Histogram histogram{};
+  std::vector<SymbolRun> runs;
 };
 struct ActiveIndex {
   std::int64_t codebook_version = 0;  // 0 = no active codebook (then `clips` is empty)

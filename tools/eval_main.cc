@@ -36,10 +36,10 @@ struct EvalFlags {
   std::string json;
   std::string train;
   std::string method = "sgmmem";
-  std::string metric{HistogramMetricName(RetrievalOptions().metric)};
-  std::string rerank{RerankName(RetrievalOptions().rerank)};
-  int rerank_candidates = RetrievalOptions().candidates;
-  double band = RetrievalOptions().dtw.band_fraction;
+  std::string metric{HistogramMetricName(search::SearchOptions().metric)};
+  std::string rerank{search::RerankName(search::SearchOptions().rerank)};
+  int rerank_candidates = search::SearchOptions().candidates;
+  double band = search::SearchOptions().band_fraction;
   std::string seeds = "1";
   bool show_errors = false;
   TrainingFlags training;
@@ -56,9 +56,9 @@ void AddEvalFlags(CLI::App& app, EvalFlags* flags) {
   AddText(app, "--method", &flags->method, "NAME", "sgmmem, kmeans62, kmeans3 or lvq");
   AddChoice(app, "--metric", &flags->metric, kMetricNames, "NAME", "histogram distance");
   AddChoice(app, "--rerank", &flags->rerank, kRerankNames, "NAME",
-            "re-ranking of the histogram candidates");
+            "what ranks the neighbours: DTW over features or symbols, or none (histogram)");
   AddInteger(app, "--rerank-candidates,--rerank_candidates", &flags->rerank_candidates, 0, 100000,
-             "N", "histogram candidates re-ranked by DTW");
+             "N", "0: exact DTW over every clip; N: the N nearest by histogram ranked by DTW");
   AddNumber(app, "--band", &flags->band, 0, 1, "FRACTION",
             "DTW Sakoe-Chiba band as a fraction of the length (1: none)");
   AddText(app, "--seeds", &flags->seeds, "N,N,...",
@@ -76,10 +76,10 @@ absl::Status Run(const EvalFlags& flags) {
   MOTIONQ_ASSIGN_OR_RETURN(settings.method, ParseMethod(flags.method));
   MOTIONQ_ASSIGN_OR_RETURN(settings.training, ToTrainingOptions(flags.training));
   const FeatureConfig& features = settings.training.features;
-  MOTIONQ_ASSIGN_OR_RETURN(settings.retrieval.metric, ParseHistogramMetric(flags.metric));
-  MOTIONQ_ASSIGN_OR_RETURN(settings.retrieval.rerank, ParseRerank(flags.rerank));
-  settings.retrieval.candidates = flags.rerank_candidates;
-  settings.retrieval.dtw.band_fraction = flags.band;
+  MOTIONQ_ASSIGN_OR_RETURN(settings.search.metric, ParseHistogramMetric(flags.metric));
+  MOTIONQ_ASSIGN_OR_RETURN(settings.search.rerank, search::ParseRerank(flags.rerank));
+  settings.search.candidates = flags.rerank_candidates;
+  settings.search.band_fraction = flags.band;
   settings.threads = flags.training.threads;
   std::vector<unsigned long long> seeds;
   for (absl::string_view token : absl::StrSplit(flags.seeds, ',')) {
@@ -151,9 +151,9 @@ absl::Status Run(const EvalFlags& flags) {
       std::string(MethodName(settings.method)), features.window_seconds, features.stride_seconds,
       std::string(FeatureVariantName(features.variant)),
       std::string(NormalisationKindName(settings.training.normalisation)),
-      std::string(HistogramMetricName(settings.retrieval.metric)),
-      std::string(RerankName(settings.retrieval.rerank)), settings.retrieval.candidates,
-      settings.retrieval.dtw.band_fraction, settings.training.restarts);
+      std::string(HistogramMetricName(settings.search.metric)),
+      std::string(search::RerankName(settings.search.rerank)), settings.search.candidates,
+      settings.search.dtw.band_fraction, settings.training.restarts);
   std::cout << FormatTable(report, title, seeds);
   const double total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -166,10 +166,10 @@ absl::Status Run(const EvalFlags& flags) {
         {"stride_seconds", features.stride_seconds},
         {"variant", FeatureVariantName(features.variant)},
         {"normalisation", NormalisationKindName(settings.training.normalisation)},
-        {"metric", HistogramMetricName(settings.retrieval.metric)},
-        {"rerank", RerankName(settings.retrieval.rerank)},
-        {"rerank_candidates", settings.retrieval.candidates},
-        {"band", settings.retrieval.dtw.band_fraction},
+        {"metric", HistogramMetricName(settings.search.metric)},
+        {"rerank", search::RerankName(settings.search.rerank)},
+        {"rerank_candidates", settings.search.candidates},
+        {"band", settings.search.band_fraction},
         {"restarts", settings.training.restarts},
         {"seeds", flags.seeds}};
     MOTIONQ_RETURN_IF_ERROR(WriteFile(flags.json, FormatJson(report, configuration)));

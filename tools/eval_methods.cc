@@ -10,6 +10,7 @@
 #include "core/kmeans.h"
 #include "core/knn.h"
 #include "core/quantization.h"
+#include "search/clip_index.h"
 #include "util/parallel.h"
 #include "util/status.h"
 
@@ -18,19 +19,42 @@ namespace {
 
 constexpr int kClusters = kSymbolCount;
 
-std::vector<int> NearestByHistogram(const std::vector<Histogram>& histograms,
-                                    const std::vector<int>& truth, HistogramMetric metric) {
-  HistogramIndex index;
-  for (size_t i = 0; i < histograms.size(); ++i) {
-    index.Add(static_cast<std::int64_t>(i), histograms[i]).IgnoreError();
-  }
-  std::vector<int> predicted(histograms.size(), -1);
-  for (size_t i = 0; i < histograms.size(); ++i) {
-    std::vector<Neighbor> nearest =
-        index.Search(histograms[i], 1, metric, static_cast<std::int64_t>(i));
-    if (!nearest.empty()) predicted[i] = truth[nearest[0].id];
-  }
+// predicted[i] = truth of the nearest other clip under `options`.
+absl::StatusOr<std::vector<int>> LeaveOneOut(std::vector<search::IndexedClipInfo> clips,
+                                             const std::vector<int>& truth,
+                                             const search::SearchOptions& options, int threads) {
+  search::ClipIndex index;
+  index.Reset(1, std::move(clips));
+  std::vector<int> predicted(truth.size(), -1);
+  std::vector<absl::Status> failures(truth.size());
+  ParallelFor(truth.size(), threads, [&](size_t i) {
+    const auto query = index.Find(static_cast<std::int64_t>(i));
+    search::SearchOptions one = options;
+    one.k = 1;
+    one.exclude = static_cast<std::int64_t>(i);
+    auto nearest = index.Search({query->histogram, query->features, query->symbols}, one);
+    if (!nearest.ok()) {
+      failures[i] = nearest.status();
+    } else if (!nearest->empty()) {
+      predicted[i] = truth[nearest->front().clip->clip_id];
+    }
+  });
+  for (const absl::Status& failure : failures) MOTIONQ_RETURN_IF_ERROR(failure);
   return predicted;
+}
+
+absl::StatusOr<std::vector<int>> NearestByHistogram(const std::vector<Histogram>& histograms,
+                                                    const std::vector<int>& truth,
+                                                    HistogramMetric metric, int threads) {
+  std::vector<search::IndexedClipInfo> clips(histograms.size());
+  for (size_t i = 0; i < histograms.size(); ++i) {
+    clips[i].clip_id = static_cast<std::int64_t>(i);
+    clips[i].histogram = histograms[i];
+  }
+  search::SearchOptions options;
+  options.metric = metric;
+  options.rerank = search::Rerank::kNone;
+  return LeaveOneOut(std::move(clips), truth, options, threads);
 }
 
 Histogram HistogramOfLabels(const std::vector<int>& labels) {
@@ -85,20 +109,15 @@ absl::StatusOr<std::vector<int>> Sgmmem(const std::vector<LoadedClip>& eval,
   TrainingOptions options = settings.training;
   options.seed = seed;
   MOTIONQ_ASSIGN_OR_RETURN(Codebook codebook, Codebook::Train(features, options));
-  RetrievalIndex index;
-  std::vector<RetrievalItem> items(eval.size());
+  std::vector<search::IndexedClipInfo> clips(eval.size());
   for (size_t i = 0; i < eval.size(); ++i) {
     QuantizedClip q = QuantizeFeatures(codebook, eval[i].features);
-    items[i] = {q.histogram, codebook.Normalise(eval[i].features), std::move(q.symbols)};
-    MOTIONQ_RETURN_IF_ERROR(index.Add(static_cast<std::int64_t>(i), items[i]));
+    clips[i].clip_id = static_cast<std::int64_t>(i);
+    clips[i].histogram = q.histogram;
+    clips[i].features = search::ToFeaturePoints(codebook.Normalise(eval[i].features));
+    clips[i].symbols = std::move(q.symbols);
   }
-  std::vector<int> predicted(eval.size(), -1);
-  ParallelFor(eval.size(), settings.threads, [&](size_t i) {
-    std::vector<Neighbor> nearest =
-        index.Search(items[i], 1, settings.retrieval, static_cast<std::int64_t>(i));
-    if (!nearest.empty()) predicted[i] = truth[nearest[0].id];
-  });
-  return predicted;
+  return LeaveOneOut(std::move(clips), truth, settings.search, settings.threads);
 }
 
 absl::StatusOr<std::vector<int>> KMeans62(const std::vector<LoadedClip>& eval,
@@ -131,7 +150,7 @@ absl::StatusOr<std::vector<int>> KMeans62(const std::vector<LoadedClip>& eval,
     }
     histograms[i] = HistogramOfLabels(Assign(clusters.centres, z.Apply(eval[i].motion.frames())));
   }
-  return NearestByHistogram(histograms, truth, settings.retrieval.metric);
+  return NearestByHistogram(histograms, truth, settings.search.metric, settings.threads);
 }
 
 absl::StatusOr<std::vector<int>> KMeans3(const std::vector<LoadedClip>& eval,
@@ -147,7 +166,7 @@ absl::StatusOr<std::vector<int>> KMeans3(const std::vector<LoadedClip>& eval,
     histograms[i] =
         HistogramOfLabels(Assign(clusters.centres, z.Apply(RowMatrixXd(eval[i].features))));
   }
-  return NearestByHistogram(histograms, truth, settings.retrieval.metric);
+  return NearestByHistogram(histograms, truth, settings.search.metric, settings.threads);
 }
 
 // LVQ2.1 (Kohonen et al.): 8 prototypes started by k-means, each labelled with the majority
@@ -228,7 +247,7 @@ absl::StatusOr<std::vector<int>> Lvq(const std::vector<LoadedClip>& eval,
   for (size_t i = 0; i < eval.size(); ++i) {
     histograms[i] = HistogramOfLabels(Assign(prototypes, z.Apply(RowMatrixXd(eval[i].features))));
   }
-  return NearestByHistogram(histograms, truth, settings.retrieval.metric);
+  return NearestByHistogram(histograms, truth, settings.search.metric, settings.threads);
 }
 
 }  // namespace

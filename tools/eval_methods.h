@@ -13,7 +13,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/codebook.h"
-#include "core/retrieval.h"
+#include "search/query.h"
 #include "tools/clip_set.h"
 
 namespace motionq::tools {
@@ -26,8 +26,8 @@ std::string_view MethodName(Method method);
 
 struct EvalSettings {
   Method method = Method::kSgmmem;
-  TrainingOptions training;    // sGMMEM; its seed is replaced per run
-  RetrievalOptions retrieval;  // baselines use only the metric
+  TrainingOptions training;      // sGMMEM; its seed is replaced per run
+  search::SearchOptions search;  // baselines use only the metric
   int threads = 2;
 };
 

@@ -1,7 +1,7 @@
 // Names a flag's value may take, each with the old spelling it replaced (still accepted on
 // input, never printed); and the one table of histogram metric and re-ranking names that every
-// command line, report and JSON output spells them from: core (HistogramMetric, Rerank), the
-// tools and the motionq CLI (motionq.v1.Metric, motionq.v1.Rerank).
+// command line, report and JSON output spells them from: core (HistogramMetric), search
+// (Rerank), the tools and the motionq CLI (motionq.v1.Metric, motionq.v1.Rerank).
 //
 // Dependency-free (the standard library only), so that the client, which otherwise depends on
 // the generated proto code alone, can use it. Constants and pure functions; thread-safe.
@@ -24,7 +24,7 @@ struct OptionName {
 // In the order of core's HistogramMetric; motionq.v1.Metric is this index plus one.
 inline constexpr std::array<OptionName, 4> kMetricNames = {
     {{"l1"}, {"l2"}, {"chi-square", "chi2"}, {"intersection"}}};
-// In the order of core's Rerank; motionq.v1.Rerank is this index plus one.
+// In the order of search::Rerank; motionq.v1.Rerank is this index plus one.
 inline constexpr std::array<OptionName, 3> kRerankNames = {
     {{"none"}, {"dtw-features"}, {"dtw-symbols"}}};
 

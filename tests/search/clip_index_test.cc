@@ -49,7 +49,22 @@ std::vector<std::int64_t> BruteForce(const std::vector<IndexedClipInfo>& clips,
   return ids;
 }
 
-TEST(HistogramIndexTest, SearchMatchesBruteForceThroughUpsertsAndRemovals) {
+// A histogram-only search (the DTW rankings have their own tests).
+std::vector<SearchHit> SearchHistograms(const ClipIndex& index, const Histogram& query, int k,
+                                        HistogramMetric metric, IndexFilter filter = {},
+                                        std::optional<std::int64_t> exclude = std::nullopt) {
+  SearchOptions options;
+  options.k = k;
+  options.metric = metric;
+  options.rerank = Rerank::kNone;
+  options.filter = std::move(filter);
+  options.exclude = exclude;
+  auto hits = index.Search({.histogram = query}, options);
+  EXPECT_TRUE(hits.ok()) << hits.status();
+  return hits.ok() ? *std::move(hits) : std::vector<SearchHit>();
+}
+
+TEST(ClipIndexTest, HistogramSearchMatchesBruteForceThroughUpsertsAndRemovals) {
   std::mt19937 random(42);
   std::vector<IndexedClipInfo> clips;
   for (int id = 1; id <= 200; ++id) {
@@ -77,33 +92,33 @@ TEST(HistogramIndexTest, SearchMatchesBruteForceThroughUpsertsAndRemovals) {
   EXPECT_EQ(index.size(), expected.size());
 
   for (int trial = 0; trial < 20; ++trial) {
-    IndexSearch search;
-    search.query = RandomHistogram(random);
-    search.k = 7;
-    search.metric = HistogramMetric::kL1;
-    if (trial % 2) search.filter.label = "walk";
+    const Histogram query = RandomHistogram(random);
+    IndexFilter filter;
+    if (trial % 2) filter.label = "walk";
     std::vector<std::int64_t> got;
-    for (const IndexHit& hit : index.Search(search)) got.push_back(hit.clip->clip_id);
-    EXPECT_EQ(got, BruteForce(expected, search.query, search.k, search.filter));
+    for (const SearchHit& hit : SearchHistograms(index, query, 7, HistogramMetric::kL1, filter)) {
+      got.push_back(hit.clip->clip_id);
+    }
+    EXPECT_EQ(got, BruteForce(expected, query, 7, filter));
   }
 }
 
-TEST(HistogramIndexTest, OwnHistogramIsAtDistanceZeroAndCanBeExcluded) {
+TEST(ClipIndexTest, OwnHistogramIsAtDistanceZeroAndCanBeExcluded) {
   std::mt19937 random(1);
   ClipIndex index;
   for (int id = 1; id <= 10; ++id) index.Upsert(Clip(id, RandomHistogram(random)));
   const Histogram own = index.Find(4)->histogram;
-  IndexSearch search{own, 3, HistogramMetric::kChiSquare, {}, std::nullopt};
-  auto hits = index.Search(search);
+  auto hits = SearchHistograms(index, own, 3, HistogramMetric::kChiSquare);
   ASSERT_EQ(hits.size(), 3u);
   EXPECT_EQ(hits[0].clip->clip_id, 4);
   EXPECT_EQ(hits[0].distance, 0.0);
-  search.exclude = 4;
-  for (const IndexHit& hit : index.Search(search)) EXPECT_NE(hit.clip->clip_id, 4);
+  for (const SearchHit& hit : SearchHistograms(index, own, 3, HistogramMetric::kChiSquare, {}, 4)) {
+    EXPECT_NE(hit.clip->clip_id, 4);
+  }
   EXPECT_EQ(index.Find(11), nullptr);
 }
 
-TEST(HistogramIndexTest, TagFilterNeedsEveryTag) {
+TEST(ClipIndexTest, TagFilterNeedsEveryTag) {
   ClipIndex index;
   Histogram flat;
   flat.fill(1.0 / kSymbolCount);
@@ -112,14 +127,14 @@ TEST(HistogramIndexTest, TagFilterNeedsEveryTag) {
   IndexedClipInfo b = Clip(2, flat);
   b.tags = {{"site", "north"}};
   index.Reset(1, {a, b});
-  IndexSearch search{flat, 10, HistogramMetric::kL2, {}, std::nullopt};
-  search.filter.tags = {{"site", "north"}, {"week", "3"}};
-  auto hits = index.Search(search);
+  IndexFilter filter;
+  filter.tags = {{"site", "north"}, {"week", "3"}};
+  auto hits = SearchHistograms(index, flat, 10, HistogramMetric::kL2, filter);
   ASSERT_EQ(hits.size(), 1u);
   EXPECT_EQ(hits[0].clip->clip_id, 1);
 }
 
-TEST(HistogramIndexTest, ConcurrentReadersAndWritersKeepTheIndexConsistent) {
+TEST(ClipIndexTest, ConcurrentReadersAndWritersKeepTheIndexConsistent) {
   ClipIndex index;
   std::mt19937 seed_random(3);
   for (int id = 1; id <= 1000; ++id) index.Upsert(Clip(id, RandomHistogram(seed_random)));
@@ -130,8 +145,8 @@ TEST(HistogramIndexTest, ConcurrentReadersAndWritersKeepTheIndexConsistent) {
     readers.emplace_back([&, r] {
       std::mt19937 random(100 + r);
       while (!stop) {
-        IndexSearch search{RandomHistogram(random), 5, HistogramMetric::kChiSquare, {}, {}};
-        const auto hits = index.Search(search);
+        const auto hits =
+            SearchHistograms(index, RandomHistogram(random), 5, HistogramMetric::kChiSquare);
         if (hits.size() != 5) ++bad;
         for (std::size_t i = 1; i < hits.size(); ++i) {
           if (hits[i].distance < hits[i - 1].distance) ++bad;

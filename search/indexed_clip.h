@@ -1,0 +1,49 @@
+// What the search index keeps of one clip: the fields searches filter on and hits report, its
+// histogram, and the sequences DTW compares.
+#ifndef MOTIONQ_SEARCH_INDEXED_CLIP_H_
+#define MOTIONQ_SEARCH_INDEXED_CLIP_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/dtw.h"
+#include "core/symbol.h"
+
+namespace motionq::search {
+
+using Tags = std::vector<std::pair<std::string, std::string>>;
+
+// Immutable once indexed (shared with searches that hold it).
+struct IndexedClipInfo {
+  std::int64_t clip_id = 0;
+  std::string name;
+  std::string label;
+  std::string subject;
+  Tags tags;
+  Histogram histogram{};
+  // One row per window, normalised under the index's codebook, in single precision. Empty
+  // when not known: the clip then takes no part in DTW rankings.
+  std::vector<FeaturePoint> features;
+  // One symbol per window under the index's codebook; empty when not known.
+  std::vector<Symbol> symbols;
+};
+
+// Converts normalised double-precision features to the index's form.
+std::vector<FeaturePoint> ToFeaturePoints(const FeatureMatrix& features);
+
+// Exact-match restriction of a search; an unset field matches everything.
+struct IndexFilter {
+  std::optional<std::string> label;
+  std::optional<std::string> subject;
+  Tags tags;  // every key=value must be present on the clip
+
+  bool empty() const { return !label && !subject && tags.empty(); }
+  bool Matches(const IndexedClipInfo& clip) const;
+};
+
+}  // namespace motionq::search
+
+#endif  // MOTIONQ_SEARCH_INDEXED_CLIP_H_

@@ -1,0 +1,40 @@
+// DTW distances of one query to kBatchLanes candidates at once, one candidate per vector lane:
+// the recurrence's chain (each cell waits for the one to its left) then serves 16 candidates per
+// step instead of one. Each lane computes exactly what core/dtw.cc's DtwDistance computes for its
+// candidate (the same single-precision costs and double-precision sums, in the same order; cells
+// outside a lane's band are +infinity), so every finite result has the same bits.
+//
+// Candidates of similar lengths share most of the columns a row visits; a batch of very
+// different lengths still returns exact results, only with more masked work.
+//
+// Pure function; per-thread scratch inside.
+#ifndef MOTIONQ_SEARCH_INTERNAL_BATCH_DTW_H_
+#define MOTIONQ_SEARCH_INTERNAL_BATCH_DTW_H_
+
+#include <span>
+
+#include "core/dtw.h"
+#include "core/symbol.h"
+
+namespace motionq::search::internal {
+
+inline constexpr int kBatchLanes = 16;
+
+template <typename Point>
+struct BatchCandidate {
+  std::span<const Point> points;         // not empty
+  const BandWindows* windows = nullptr;  // DtwBand(query rows, points.size(), band)
+  // Unnormalised: a lane is abandoned (+infinity) once its cost must exceed this.
+  double abandon_above = 0;
+};
+
+// out[c] = DtwDistance(query, candidates[c].points, band) (normalised), or +infinity when it
+// exceeds candidates[c].abandon_above / (n + m). At most kBatchLanes candidates.
+void BatchDtw(std::span<const FeaturePoint> query,
+              std::span<const BatchCandidate<FeaturePoint>> candidates, double* out);
+void BatchDtw(std::span<const Symbol> query, std::span<const BatchCandidate<Symbol>> candidates,
+              double* out);
+
+}  // namespace motionq::search::internal
+
+#endif  // MOTIONQ_SEARCH_INTERNAL_BATCH_DTW_H_

@@ -1,0 +1,247 @@
+#include "search/internal/exact_dtw_search.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "core/dtw.h"
+#include "search/internal/batch_dtw.h"
+
+namespace motionq::search::internal {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kSummaryMargin = 1e-4;
+constexpr double kExactMargin = 1e-9;
+// Clips a worker takes at a time: bounded and ranked by DTW together, in batches of similar
+// lengths.
+constexpr std::size_t kChunk = 4 * kBatchLanes;
+
+bool ScreenedBefore(const ScreenedClip& a, const ScreenedClip& b) {
+  return a.bound < b.bound || (a.bound == b.bound && a.id < b.id);
+}
+
+bool SummaryPrunes(float bound, double threshold) {
+  return bound * (1 - kSummaryMargin) > threshold * (1 + kExactMargin);
+}
+
+// The k best (distance, id) so far, shared by the workers of one search.
+class TopK {
+ public:
+  explicit TopK(int k) : k_(k) { best_.reserve(k + 1); }
+
+  // The k-th best distance, +infinity until there are k.
+  double threshold() const { return threshold_.load(std::memory_order_relaxed); }
+
+  void Offer(std::int64_t id, double distance) {
+    const Neighbor neighbor{id, distance};
+    const auto before = [](const Neighbor& a, const Neighbor& b) {
+      return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);
+    };
+    std::lock_guard lock(mutex_);
+    if (static_cast<int>(best_.size()) == k_ && !before(neighbor, best_.back())) return;
+    best_.insert(std::upper_bound(best_.begin(), best_.end(), neighbor, before), neighbor);
+    if (static_cast<int>(best_.size()) > k_) best_.pop_back();
+    if (static_cast<int>(best_.size()) == k_) {
+      threshold_.store(best_.back().distance, std::memory_order_relaxed);
+    }
+  }
+
+  std::vector<Neighbor> Take() { return std::move(best_); }
+
+ private:
+  const int k_;
+  std::mutex mutex_;
+  std::vector<Neighbor> best_;  // sorted by (distance, id)
+  std::atomic<double> threshold_{kInfinity};
+};
+
+// DtwBand of the query against each candidate length, computed once per length; the windows
+// stay where they are for the cache's lifetime.
+class BandCache {
+ public:
+  BandCache(int n, double band_fraction) : n_(n), band_fraction_(band_fraction) {}
+  const BandWindows& For(int m) {
+    if (m >= static_cast<int>(by_length_.size())) by_length_.resize(m + 1);
+    std::unique_ptr<BandWindows>& windows = by_length_[m];
+    if (windows == nullptr) {
+      windows = std::make_unique<BandWindows>();
+      DtwBand(n_, m, band_fraction_, *windows);
+    }
+    return *windows;
+  }
+
+ private:
+  const int n_;
+  const double band_fraction_;
+  std::vector<std::unique_ptr<BandWindows>> by_length_;
+};
+
+template <typename Point>
+class Cascade {
+ public:
+  Cascade(std::span<const Point> query, int k, double band_fraction,
+          const std::function<std::span<const Point>(std::int64_t)>& sequence_of, int threads)
+      : query_(query), sequence_of_(sequence_of), top_(std::max(k, 1)) {
+    for (int t = 0; t < std::max(1, threads); ++t) {
+      workers_.push_back(std::make_unique<Worker>(static_cast<int>(query.size()), band_fraction));
+    }
+  }
+
+  // Visits screened[first..last) in order of their bounds, on every worker; stops at the first
+  // clip whose summary bound prunes it (the rest are no closer) and returns its index, or `last`.
+  std::size_t Visit(const std::vector<ScreenedClip>& screened, std::size_t first,
+                    std::size_t last) {
+    next_ = first;
+    stop_ = last;
+    std::vector<std::thread> helpers;
+    for (std::size_t t = 1; t < workers_.size(); ++t) {
+      helpers.emplace_back([&, t] { Work(screened, *workers_[t]); });
+    }
+    Work(screened, *workers_[0]);
+    for (std::thread& helper : helpers) helper.join();
+    return std::min(stop_.load(), last);
+  }
+
+  double threshold() const { return top_.threshold(); }
+  std::vector<Neighbor> Take() { return top_.Take(); }
+
+  void AddStats(SearchStats& stats) const {
+    stats.skipped += skipped_;
+    stats.abandoned += abandoned_;
+    stats.computed += computed_;
+  }
+  std::int64_t visited() const { return skipped_ + abandoned_ + computed_; }
+
+ private:
+  struct Candidate {
+    std::int64_t id;
+    std::span<const Point> points;
+    const BandWindows* windows;
+  };
+  struct Worker {
+    Worker(int n, double band_fraction) : bands(n, band_fraction) {}
+    BandCache bands;
+    std::vector<Candidate> screened;
+  };
+
+  // Batches of up to kBatchLanes of `candidates`, in order.
+  template <typename Each>
+  static void InBatches(std::vector<Candidate>& candidates, const Each& each) {
+    for (std::size_t first = 0; first < candidates.size(); first += kBatchLanes) {
+      each(first, std::min<std::size_t>(kBatchLanes, candidates.size() - first));
+    }
+  }
+
+  BatchCandidate<Point> ForBatch(const Candidate& candidate, double threshold) const {
+    const double cells = double(query_.size()) + double(candidate.points.size());
+    return {candidate.points, candidate.windows, threshold * (1 + kExactMargin) * cells};
+  }
+
+  void Work(const std::vector<ScreenedClip>& screened, Worker& worker) {
+    for (;;) {
+      const std::size_t begin = next_.fetch_add(kChunk, std::memory_order_relaxed);
+      const std::size_t end = std::min(begin + kChunk, stop_.load(std::memory_order_relaxed));
+      if (begin >= end) return;
+      worker.screened.clear();
+      for (std::size_t at = begin; at < end; ++at) {
+        const ScreenedClip& clip = screened[at];
+        if (SummaryPrunes(clip.bound, top_.threshold())) {
+          StopAt(at);
+          break;
+        }
+        const std::span<const Point> points = sequence_of_(clip.id);
+        if (points.empty()) {
+          ++skipped_;
+          continue;
+        }
+        worker.screened.push_back(
+            {clip.id, points, &worker.bands.For(static_cast<int>(points.size()))});
+      }
+      // Similar lengths share most columns of a batch.
+      std::sort(
+          worker.screened.begin(), worker.screened.end(),
+          [](const Candidate& a, const Candidate& b) { return a.points.size() < b.points.size(); });
+      InBatches(worker.screened, [&](std::size_t first, std::size_t count) {
+        const double threshold = top_.threshold();
+        BatchCandidate<Point> batch[kBatchLanes];
+        for (std::size_t c = 0; c < count; ++c) {
+          batch[c] = ForBatch(worker.screened[first + c], threshold);
+        }
+        double distance[kBatchLanes];
+        BatchDtw(query_, std::span<const BatchCandidate<Point>>(batch, count), distance);
+        for (std::size_t c = 0; c < count; ++c) {
+          if (std::isinf(distance[c])) {
+            ++abandoned_;
+          } else {
+            ++computed_;
+            top_.Offer(worker.screened[first + c].id, distance[c]);
+          }
+        }
+      });
+    }
+  }
+
+  void StopAt(std::size_t at) {
+    std::size_t current = stop_.load();
+    while (at < current && !stop_.compare_exchange_weak(current, at)) {
+    }
+  }
+
+  const std::span<const Point> query_;
+  const std::function<std::span<const Point>(std::int64_t)>& sequence_of_;
+  TopK top_;
+  std::vector<std::unique_ptr<Worker>> workers_;
+  std::atomic<std::size_t> next_{0}, stop_{0};
+  std::atomic<std::int64_t> skipped_{0}, abandoned_{0}, computed_{0};
+};
+
+}  // namespace
+
+template <typename Point>
+std::vector<Neighbor> ExactDtwSearch(
+    std::span<const Point> query, std::vector<ScreenedClip>& screened, int k, double band_fraction,
+    const std::function<std::span<const Point>(std::int64_t)>& sequence_of, int threads,
+    SearchStats* stats) {
+  if (k <= 0 || query.empty()) return {};
+  Cascade<Point> cascade(query, k, band_fraction, sequence_of, threads);
+  std::size_t begin = 0, end = screened.size();
+  // Rounds: the next batch of smallest bounds, sorted and visited; what the k-th distance then
+  // prunes is dropped before the next round. Rounds grow so that a poor first threshold costs
+  // few of them.
+  std::size_t round = std::max<std::size_t>(4 * static_cast<std::size_t>(k), 4 * kChunk);
+  while (begin < end) {
+    const std::size_t stop = std::min(end, begin + round);
+    std::nth_element(screened.begin() + begin, screened.begin() + (stop - 1),
+                     screened.begin() + end, ScreenedBefore);
+    std::sort(screened.begin() + begin, screened.begin() + stop, ScreenedBefore);
+    if (cascade.Visit(screened, begin, stop) < stop) break;
+    begin = stop;
+    const double threshold = cascade.threshold();
+    end = std::partition(screened.begin() + begin, screened.begin() + end,
+                         [threshold](const ScreenedClip& clip) {
+                           return !SummaryPrunes(clip.bound, threshold);
+                         }) -
+          screened.begin();
+    round *= 4;
+  }
+  if (stats != nullptr) {
+    stats->screened += static_cast<std::int64_t>(screened.size());
+    stats->pruned_by_summary += static_cast<std::int64_t>(screened.size()) - cascade.visited();
+    cascade.AddStats(*stats);
+  }
+  return cascade.Take();
+}
+
+template std::vector<Neighbor> ExactDtwSearch<FeaturePoint>(
+    std::span<const FeaturePoint>, std::vector<ScreenedClip>&, int, double,
+    const std::function<std::span<const FeaturePoint>(std::int64_t)>&, int, SearchStats*);
+template std::vector<Neighbor> ExactDtwSearch<Symbol>(
+    std::span<const Symbol>, std::vector<ScreenedClip>&, int, double,
+    const std::function<std::span<const Symbol>(std::int64_t)>&, int, SearchStats*);
+
+}  // namespace motionq::search::internal

@@ -1,0 +1,37 @@
+// Exact DTW k-nearest-neighbour search over screened clips: the cascade after the segment
+// summaries (segment_summaries.h). Clips are visited in increasing order of their summary
+// bound, so the k-th best distance falls early; a clip is dropped as soon as its summary bound
+// exceeds the current k-th distance, or else by DTW itself, abandoned once every cell of a row
+// exceeds it. DTW runs on 16 clips of similar lengths at once (batch_dtw.h). What is returned is
+// exactly the first k of every clip's DtwDistance sorted by (distance, id).
+//
+// Floating-point care: summary bounds are floats and prune only when above the k-th distance by
+// a relative 1e-4 (their rounding is below 2e-6); DTW abandons above it by a relative 1e-9.
+// Neither changes any result, they only prune slightly less.
+//
+// Thread safety: `sequence_of` is called from up to `threads` threads at once.
+#ifndef MOTIONQ_SEARCH_INTERNAL_EXACT_DTW_SEARCH_H_
+#define MOTIONQ_SEARCH_INTERNAL_EXACT_DTW_SEARCH_H_
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "core/knn.h"
+#include "search/internal/segment_summaries.h"
+#include "search/query.h"
+
+namespace motionq::search::internal {
+
+// `sequence_of(id)` returns the clip's sequence, or an empty span to skip the clip. `screened`
+// is reordered.
+template <typename Point>
+std::vector<Neighbor> ExactDtwSearch(
+    std::span<const Point> query, std::vector<ScreenedClip>& screened, int k, double band_fraction,
+    const std::function<std::span<const Point>(std::int64_t)>& sequence_of, int threads,
+    SearchStats* stats);
+
+}  // namespace motionq::search::internal
+
+#endif  // MOTIONQ_SEARCH_INTERNAL_EXACT_DTW_SEARCH_H_

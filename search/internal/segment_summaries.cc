@@ -1,0 +1,377 @@
+#include "search/internal/segment_summaries.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "core/internal/semantic_cube.h"
+#include "search/internal/range_boxes.h"
+
+namespace motionq::search::internal {
+namespace {
+
+constexpr int kSegments = SegmentSummaries::kSegments;
+constexpr int kSlices = SegmentSummaries::kQuerySlices;
+constexpr int kLanes = SegmentSummaries::kLanes;
+constexpr int kGroups = SegmentSummaries::kGroups;
+// The shortest clip of each group: about sqrt(2) apart, so that a group's reach is close to that of
+// each of its clips.
+constexpr std::array<int, kGroups> kGroupLength = {1,  2,  3,  4,  5,  7,   9,   12,  17,
+                                                   23, 33, 46, 65, 91, 129, 182, 257, 363};
+// Sparse-table levels over the segments: level k unites 2^k consecutive segments.
+constexpr int kLevels = std::bit_width(static_cast<unsigned>(kSegments));  // 0..4
+constexpr float kEmptyLo = std::numeric_limits<float>::max();
+constexpr float kEmptyHi = -std::numeric_limits<float>::max();
+// Gaps are capped so that an empty segment's (0 windows times a huge gap) stays 0.
+constexpr float kGapCap = 1e18f;
+static_assert(std::has_single_bit(static_cast<unsigned>(kSegments)));
+
+int SegmentOf(int window, int length) {
+  return length == 1 ? 0 : std::min(kSegments - 1, kSegments * window / (length - 1));
+}
+int SliceOf(int row, int rows) {
+  return rows == 1 ? 0 : std::min(kSlices - 1, kSlices * row / (rows - 1));
+}
+
+std::uint8_t SymbolBits(Symbol symbol) {
+  const auto& active = motionq::internal::kSymbolActiveParts[static_cast<int>(symbol)];
+  std::uint8_t bits = 0;
+  for (int d = 0; d < 3; ++d) bits |= 1 << (2 * d + (active[d] ? 1 : 0));
+  return bits;
+}
+
+// How far, in normalised time, a row of an n-row query and a window of a clip of at least
+// `min_length` windows may be apart and still be aligned; +infinity when anything goes.
+double Reach(int n, int min_length, double band_fraction) {
+  if (n == 1 || min_length <= 2 || band_fraction >= 1.0) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return band_fraction + 1.0 / (n - 1) + 1.0 / (min_length - 1) + 1e-9;
+}
+
+// One slice's part of the bound: its rows, and the union of segments [first, last] written as
+// two overlapping sparse-table entries (level, first) and (level, second).
+struct SliceTerm {
+  float rows = 0;
+  int level = 0, first = 0, second = 0;
+};
+
+// The slices' terms for the clips of one group (of at least `min_length` windows).
+int SliceTerms(const int* slice_rows, int n, int min_length, double band_fraction,
+               SliceTerm* terms) {
+  int count = 0;
+  for (int r = 0; r < kSlices; ++r) {
+    if (slice_rows[r] == 0) continue;
+    int first = 0, last = kSegments - 1;
+    const double reach = Reach(n, min_length, band_fraction);
+    if (std::isfinite(reach)) {
+      const double from = (double(r) / kSlices - reach) * kSegments;
+      const double to = (double(r + 1) / kSlices + reach) * kSegments;
+      first = std::clamp(static_cast<int>(std::floor(from)), 0, kSegments - 1);
+      last = std::clamp(static_cast<int>(std::floor(to)), 0, kSegments - 1);
+    }
+    const int level = std::bit_width(static_cast<unsigned>(last - first + 1)) - 1;
+    terms[count++] = {static_cast<float>(slice_rows[r]), level, first, last - (1 << level) + 1};
+  }
+  return count;
+}
+
+// Boxes of a block at every sparse-table level: table[k][s] unites segments s..s+2^k-1.
+struct BlockTable {
+  float lo[kLevels][kSegments][3][kLanes];
+  float hi[kLevels][kSegments][3][kLanes];
+};
+
+// The query's side of the bound for one group: its slices, and its envelope over the rows
+// within reach of each clip segment.
+struct QueryTerms {
+  SliceTerm terms[kSlices];
+  int term_count = 0;
+  const float (*slice_lo)[3] = nullptr;
+  const float (*slice_hi)[3] = nullptr;
+  const int* slice_of_term = nullptr;
+  float envelope_lo[kSegments][3], envelope_hi[kSegments][3];
+  float length = 0;
+};
+
+[[gnu::target_clones("avx512f", "avx2", "default")]] void BlockFeatureBounds(
+    const float (*lo)[3][kLanes], const float (*hi)[3][kLanes], const float (*count)[kLanes],
+    const float* length, const QueryTerms& query, BlockTable& table, float* out) {
+  // Columns: each segment's box against the query's envelope within its reach.
+  float columns[kLanes] = {};
+  for (int s = 0; s < kSegments; ++s) {
+    float squared[kLanes] = {};
+    for (int d = 0; d < 3; ++d) {
+      const float qlo = query.envelope_lo[s][d], qhi = query.envelope_hi[s][d];
+      for (int l = 0; l < kLanes; ++l) {
+        // An empty segment (count 0) has an empty box; its gap is huge, kept finite.
+        const float gap =
+            std::min(std::max(0.0f, std::max(qlo - hi[s][d][l], lo[s][d][l] - qhi)), kGapCap);
+        squared[l] += gap * gap;
+      }
+    }
+    for (int l = 0; l < kLanes; ++l) columns[l] += count[s][l] * std::sqrt(squared[l]);
+  }
+  const SliceTerm* terms = query.terms;
+  const int term_count = query.term_count;
+  const float(*slice_lo)[3] = query.slice_lo;
+  const float(*slice_hi)[3] = query.slice_hi;
+  const int* slice_of_term = query.slice_of_term;
+  for (int s = 0; s < kSegments; ++s) {
+    for (int d = 0; d < 3; ++d) {
+      for (int l = 0; l < kLanes; ++l) {
+        table.lo[0][s][d][l] = lo[s][d][l];
+        table.hi[0][s][d][l] = hi[s][d][l];
+      }
+    }
+  }
+  for (int k = 1; k < kLevels; ++k) {
+    const int half = 1 << (k - 1);
+    for (int s = 0; s + (1 << k) <= kSegments; ++s) {
+      for (int d = 0; d < 3; ++d) {
+        for (int l = 0; l < kLanes; ++l) {
+          table.lo[k][s][d][l] =
+              std::min(table.lo[k - 1][s][d][l], table.lo[k - 1][s + half][d][l]);
+          table.hi[k][s][d][l] =
+              std::max(table.hi[k - 1][s][d][l], table.hi[k - 1][s + half][d][l]);
+        }
+      }
+    }
+  }
+  float total[kLanes] = {};
+  for (int t = 0; t < term_count; ++t) {
+    const SliceTerm& term = terms[t];
+    const int r = slice_of_term[t];
+    float squared[kLanes] = {};
+    for (int d = 0; d < 3; ++d) {
+      const float* lo_a = table.lo[term.level][term.first][d];
+      const float* lo_b = table.lo[term.level][term.second][d];
+      const float* hi_a = table.hi[term.level][term.first][d];
+      const float* hi_b = table.hi[term.level][term.second][d];
+      const float qlo = slice_lo[r][d], qhi = slice_hi[r][d];
+      for (int l = 0; l < kLanes; ++l) {
+        const float union_lo = std::min(lo_a[l], lo_b[l]);
+        const float union_hi = std::max(hi_a[l], hi_b[l]);
+        const float gap = std::max(0.0f, std::max(qlo - union_hi, union_lo - qhi));
+        squared[l] += gap * gap;
+      }
+    }
+    for (int l = 0; l < kLanes; ++l) total[l] += term.rows * std::sqrt(squared[l]);
+  }
+  for (int l = 0; l < kLanes; ++l) {
+    out[l] = std::max(total[l], columns[l]) / (query.length + length[l]);
+  }
+}
+
+}  // namespace
+
+int SegmentSummaries::GroupOf(int length) {
+  int group = kGroups - 1;
+  while (length < kGroupLength[group]) --group;
+  return group;
+}
+
+void SegmentSummaries::ClearLane(Block& block, std::size_t l) {
+  for (int s = 0; s < kSegments; ++s) {
+    for (int d = 0; d < 3; ++d) {
+      block.lo[s][d][l] = kEmptyLo;
+      block.hi[s][d][l] = kEmptyHi;
+    }
+    block.symbols[s][l] = 0;
+    block.count[s][l] = 0;
+  }
+  block.length[l] = 1;
+}
+
+void SegmentSummaries::WriteLane(Group& group, std::size_t lane,
+                                 std::span<const FeaturePoint> features,
+                                 std::span<const Symbol> symbols) {
+  Block& block = group.blocks[lane / kLanes];
+  const std::size_t l = lane % kLanes;
+  ClearLane(block, l);
+  const int length = static_cast<int>(features.size());
+  const bool with_symbols = symbols.size() == features.size();
+  for (int j = 0; j < length; ++j) {
+    const int s = SegmentOf(j, length);
+    for (int d = 0; d < 3; ++d) {
+      block.lo[s][d][l] = std::min(block.lo[s][d][l], features[j][d]);
+      block.hi[s][d][l] = std::max(block.hi[s][d][l], features[j][d]);
+    }
+    block.count[s][l] += 1;
+    // Without symbols every value may occur.
+    block.symbols[s][l] |= with_symbols ? SymbolBits(symbols[j]) : 0x3f;
+  }
+  block.length[l] = static_cast<float>(length);
+}
+
+void SegmentSummaries::CopyLane(Group& group, std::size_t from, std::size_t to) {
+  const Block& a = group.blocks[from / kLanes];
+  Block& b = group.blocks[to / kLanes];
+  const std::size_t i = from % kLanes, o = to % kLanes;
+  for (int s = 0; s < kSegments; ++s) {
+    for (int d = 0; d < 3; ++d) {
+      b.lo[s][d][o] = a.lo[s][d][i];
+      b.hi[s][d][o] = a.hi[s][d][i];
+    }
+    b.symbols[s][o] = a.symbols[s][i];
+    b.count[s][o] = a.count[s][i];
+  }
+  b.length[o] = a.length[i];
+  group.ids[to] = group.ids[from];
+  where_[group.ids[to]].lane = to;
+}
+
+void SegmentSummaries::Add(std::int64_t id, std::span<const FeaturePoint> features,
+                           std::span<const Symbol> symbols) {
+  Remove(id);
+  if (features.empty()) return;
+  const int g = GroupOf(static_cast<int>(features.size()));
+  Group& group = groups_[g];
+  const std::size_t lane = group.ids.size();
+  if (lane % kLanes == 0) {
+    group.blocks.emplace_back();
+    for (std::size_t l = 0; l < kLanes; ++l) ClearLane(group.blocks.back(), l);
+  }
+  group.ids.push_back(id);
+  WriteLane(group, lane, features, symbols);
+  where_[id] = Slot{g, lane};
+}
+
+bool SegmentSummaries::Remove(std::int64_t id) {
+  auto it = where_.find(id);
+  if (it == where_.end()) return false;
+  const Slot slot = it->second;
+  where_.erase(it);
+  Group& group = groups_[slot.group];
+  const std::size_t last = group.ids.size() - 1;
+  if (slot.lane != last) CopyLane(group, last, slot.lane);
+  ClearLane(group.blocks[last / kLanes], last % kLanes);
+  group.ids.pop_back();
+  if (group.ids.size() % kLanes == 0) group.blocks.pop_back();
+  return true;
+}
+
+void SegmentSummaries::Clear() {
+  for (Group& group : groups_) {
+    group.blocks.clear();
+    group.ids.clear();
+  }
+  where_.clear();
+}
+
+void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,
+                                     std::vector<ScreenedClip>& out) const {
+  const int n = static_cast<int>(query.size());
+  if (n == 0) return;
+  int slice_rows[kSlices] = {};
+  float slice_lo[kSlices][3], slice_hi[kSlices][3];
+  for (int r = 0; r < kSlices; ++r) {
+    for (int d = 0; d < 3; ++d) {
+      slice_lo[r][d] = kEmptyLo;
+      slice_hi[r][d] = kEmptyHi;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const int r = SliceOf(i, n);
+    ++slice_rows[r];
+    for (int d = 0; d < 3; ++d) {
+      slice_lo[r][d] = std::min(slice_lo[r][d], query[i][d]);
+      slice_hi[r][d] = std::max(slice_hi[r][d], query[i][d]);
+    }
+  }
+  int slice_of_term[kSlices];
+  for (int r = 0, t = 0; r < kSlices; ++r) {
+    if (slice_rows[r] > 0) slice_of_term[t++] = r;
+  }
+  const RangeBoxes query_boxes(query);
+  auto table = std::make_unique<BlockTable>();
+  float bounds[kLanes];
+  for (int g = 0; g < kGroups; ++g) {
+    const Group& group = groups_[g];
+    if (group.ids.empty()) continue;
+    QueryTerms terms;
+    terms.term_count = SliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms.terms);
+    terms.slice_lo = slice_lo;
+    terms.slice_hi = slice_hi;
+    terms.slice_of_term = slice_of_term;
+    terms.length = static_cast<float>(n);
+    const double reach = Reach(n, kGroupLength[g], band_fraction);
+    for (int s = 0; s < kSegments; ++s) {
+      int first = 0, last = n - 1;
+      if (std::isfinite(reach)) {
+        first = std::clamp(static_cast<int>(std::ceil((double(s) / kSegments - reach) * (n - 1))),
+                           0, n - 1);
+        last = std::clamp(
+            static_cast<int>(std::floor((double(s + 1) / kSegments + reach) * (n - 1))), 0, n - 1);
+      }
+      const Box box = query_boxes.Of(first, last);
+      for (int d = 0; d < 3; ++d) {
+        terms.envelope_lo[s][d] = box.lo[d];
+        terms.envelope_hi[s][d] = box.hi[d];
+      }
+    }
+    for (std::size_t b = 0; b < group.blocks.size(); ++b) {
+      const Block& block = group.blocks[b];
+      BlockFeatureBounds(block.lo, block.hi, block.count, block.length, terms, *table, bounds);
+      const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - b * kLanes);
+      for (std::size_t l = 0; l < lanes; ++l) out.push_back({bounds[l], group.ids[b * kLanes + l]});
+    }
+  }
+}
+
+void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_fraction,
+                                    std::vector<ScreenedClip>& out) const {
+  const int n = static_cast<int>(query.size());
+  if (n == 0) return;
+  int slice_rows[kSlices] = {};
+  std::uint8_t slice_bits[kSlices] = {};
+  for (int i = 0; i < n; ++i) {
+    const int r = SliceOf(i, n);
+    ++slice_rows[r];
+    slice_bits[r] |= SymbolBits(query[i]);
+  }
+  int slice_of_term[kSlices];
+  for (int r = 0, t = 0; r < kSlices; ++r) {
+    if (slice_rows[r] > 0) slice_of_term[t++] = r;
+  }
+  // Body parts whose two bits are both clear in the given bits.
+  std::uint8_t disjoint_parts[64];
+  for (int bits = 0; bits < 64; ++bits) {
+    disjoint_parts[bits] = ((bits & 3) == 0) + ((bits & 12) == 0) + ((bits & 48) == 0);
+  }
+  for (int g = 0; g < kGroups; ++g) {
+    const Group& group = groups_[g];
+    if (group.ids.empty()) continue;
+    SliceTerm terms[kSlices];
+    const int term_count = SliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms);
+    for (std::size_t b = 0; b < group.blocks.size(); ++b) {
+      const Block& block = group.blocks[b];
+      std::uint8_t table[kLevels][kSegments][kLanes];
+      for (int s = 0; s < kSegments; ++s) {
+        for (int l = 0; l < kLanes; ++l) table[0][s][l] = block.symbols[s][l];
+      }
+      for (int k = 1; k < kLevels; ++k) {
+        for (int s = 0; s + (1 << k) <= kSegments; ++s) {
+          for (int l = 0; l < kLanes; ++l) {
+            table[k][s][l] = table[k - 1][s][l] | table[k - 1][s + (1 << (k - 1))][l];
+          }
+        }
+      }
+      const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - b * kLanes);
+      for (std::size_t l = 0; l < lanes; ++l) {
+        float total = 0;
+        for (int t = 0; t < term_count; ++t) {
+          const SliceTerm& term = terms[t];
+          const std::uint8_t present =
+              table[term.level][term.first][l] | table[term.level][term.second][l];
+          total += term.rows * disjoint_parts[present & slice_bits[slice_of_term[t]]];
+        }
+        out.push_back({total / (n + block.length[l]), group.ids[b * kLanes + l]});
+      }
+    }
+  }
+}
+
+}  // namespace motionq::search::internal

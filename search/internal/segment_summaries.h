@@ -1,0 +1,93 @@
+// Compact per-clip summaries for the first, cheapest pass of exact DTW search: a lower bound of
+// every stored clip's DTW distance to the query from a few hundred bytes per clip, without
+// reading its features.
+//
+// A clip of m windows is cut into kSegments pieces of equal normalised time (window j belongs to
+// segment floor(kSegments j / (m - 1))), each kept as the bounding box of its points (for
+// symbols, the body-part values present). The bound is LB_Keogh's (dtw_bounds.h) at that
+// resolution: the query's rows are grouped into kQuerySlices slices of normalised time, each
+// with its own bounding box; a row of slice r can only be aligned with clip windows whose
+// normalised time lies within band + 1/(n-1) + 2/(m-1) of the slice (the last two terms cover
+// DtwBand' rounding and widening), all inside the union of the clip's segments that
+// overlap that range. Every row therefore costs at least the distance between its slice's box
+// and that union, and the sum over rows bounds the DTW cost. Clips are grouped by length, so
+// that each group can use the ranges of its shortest clip, and stored in blocks of kLanes
+// clips, coordinate-major, for vector code; unions of segment ranges come from a sparse table
+// built per block.
+//
+// Not synchronised: the bounds may be computed concurrently; Add/Remove/Clear need exclusion.
+#ifndef MOTIONQ_SEARCH_INTERNAL_SEGMENT_SUMMARIES_H_
+#define MOTIONQ_SEARCH_INTERNAL_SEGMENT_SUMMARIES_H_
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "core/dtw.h"
+#include "core/internal/cache_line_allocator.h"
+#include "core/symbol.h"
+
+namespace motionq::search::internal {
+
+struct ScreenedClip {
+  float bound = 0;  // lower bound of the normalised DTW distance
+  std::int64_t id = 0;
+};
+
+class SegmentSummaries {
+ public:
+  static constexpr int kSegments = 32;
+  static constexpr int kQuerySlices = 64;
+  static constexpr int kLanes = 16;  // clips per block
+  // Group g holds clips of kGroupLength[g] windows or more (group 0: single windows).
+  static constexpr int kGroups = 18;
+
+  // Replaces an entry with the same id. A clip without features is not stored; `symbols` may be
+  // empty (then its symbol bound is 0).
+  void Add(std::int64_t id, std::span<const FeaturePoint> features,
+           std::span<const Symbol> symbols);
+  bool Remove(std::int64_t id);
+  void Clear();
+  std::size_t size() const { return where_.size(); }
+
+  // (bound, id) of every stored clip, appended to `out` in no particular order.
+  void FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,
+                     std::vector<ScreenedClip>& out) const;
+  void SymbolBounds(std::span<const Symbol> query, double band_fraction,
+                    std::vector<ScreenedClip>& out) const;
+
+ private:
+  // One block of kLanes clips. Empty segments and padding lanes hold empty boxes (lo > hi),
+  // which a union ignores, and no symbol bits.
+  struct Block {
+    float lo[kSegments][3][kLanes];
+    float hi[kSegments][3][kLanes];
+    float count[kSegments][kLanes];  // windows in the segment
+    // Bit 2d (2d + 1) of symbols[s]: body part d is inactive (active) somewhere in segment s.
+    std::uint8_t symbols[kSegments][kLanes];
+    float length[kLanes];  // windows in the clip
+  };
+  struct Group {
+    std::vector<Block, motionq::internal::CacheLineAllocator<Block>> blocks;
+    std::vector<std::int64_t> ids;  // of the clips in lane order
+  };
+  struct Slot {
+    int group = 0;
+    std::size_t lane = 0;  // block lane / kLanes, lane % kLanes
+  };
+
+  static int GroupOf(int length);
+  static void ClearLane(Block& block, std::size_t lane);
+  void WriteLane(Group& group, std::size_t lane, std::span<const FeaturePoint> features,
+                 std::span<const Symbol> symbols);
+  void CopyLane(Group& group, std::size_t from, std::size_t to);
+
+  std::array<Group, kGroups> groups_;
+  std::unordered_map<std::int64_t, Slot> where_;
+};
+
+}  // namespace motionq::search::internal
+
+#endif  // MOTIONQ_SEARCH_INTERNAL_SEGMENT_SUMMARIES_H_

@@ -1,0 +1,92 @@
+#include "search/internal/segment_summaries.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "core/dtw.h"
+#include "search/internal/range_boxes.h"
+#include "tests/search/random_sequences.h"
+
+namespace motionq::search::internal {
+namespace {
+
+constexpr double kBands[] = {0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0};
+
+TEST(RangeBoxesTest, EqualTheDirectMinimaAndMaxima) {
+  std::mt19937_64 random(13);
+  for (int trial = 0; trial < 200; ++trial) {
+    const auto points = RandomWalk(random, 1 + random() % 100);
+    const int m = static_cast<int>(points.size());
+    const RangeBoxes ranges(points);
+    for (int check = 0; check < 50; ++check) {
+      const int first = random() % m;
+      const int last = first + random() % (m - first);
+      const Box box = ranges.Of(first, last);
+      for (int d = 0; d < 3; ++d) {
+        float low = points[first][d], high = low;
+        for (int j = first; j <= last; ++j) {
+          low = std::min(low, points[j][d]);
+          high = std::max(high, points[j][d]);
+        }
+        ASSERT_EQ(box.lo[d], low);
+        ASSERT_EQ(box.hi[d], high);
+      }
+    }
+  }
+}
+
+// Summary bounds are floats: they may exceed the distance by their rounding, which the search's
+// relative margin of 1e-4 absorbs.
+TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
+  std::mt19937_64 random(14);
+  SegmentSummaries summaries;
+  std::vector<std::vector<FeaturePoint>> features;
+  std::vector<std::vector<Symbol>> symbols;
+  for (int id = 0; id < 300; ++id) {
+    const int length = RandomLength(random);
+    features.push_back(RandomWalk(random, length));
+    symbols.push_back(RandomRuns(random, length));
+    summaries.Add(id, features.back(), symbols.back());
+  }
+  // Removals move lanes around; the moved clips must keep their own summaries.
+  for (int id = 0; id < 300; id += 7) ASSERT_TRUE(summaries.Remove(id));
+  EXPECT_FALSE(summaries.Remove(0));
+  int tight = 0, tight_symbols = 0, pairs = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const int length = RandomLength(random);
+    const auto query = RandomWalk(random, length);
+    const auto query_symbols = RandomRuns(random, length);
+    for (double band : kBands) {
+      std::vector<ScreenedClip> screened, screened_symbols;
+      summaries.FeatureBounds(query, band, screened);
+      summaries.SymbolBounds(query_symbols, band, screened_symbols);
+      ASSERT_EQ(screened.size(), summaries.size());
+      ASSERT_EQ(screened_symbols.size(), summaries.size());
+      for (const ScreenedClip& clip : screened) {
+        ASSERT_NE(clip.id % 7, 0);
+        const double dtw = DtwDistance(std::span<const FeaturePoint>(query),
+                                       std::span<const FeaturePoint>(features[clip.id]),
+                                       DtwOptions{.band_fraction = band});
+        ASSERT_LE(clip.bound, dtw * (1 + 1e-5))
+            << "n " << length << " m " << features[clip.id].size() << " band " << band;
+        tight += clip.bound > 0.3 * dtw;
+        ++pairs;
+      }
+      for (const ScreenedClip& clip : screened_symbols) {
+        const double dtw = DtwDistance(std::span<const Symbol>(query_symbols),
+                                       std::span<const Symbol>(symbols[clip.id]),
+                                       DtwOptions{.band_fraction = band});
+        ASSERT_LE(clip.bound, dtw * (1 + 1e-5));
+        tight_symbols += clip.bound > 0;
+      }
+    }
+  }
+  // Not vacuous: on random walks the bound is often a good part of the distance.
+  EXPECT_GT(tight, pairs / 4);
+  EXPECT_GT(tight_symbols, pairs / 10);
+}
+
+}  // namespace
+}  // namespace motionq::search::internal
