@@ -16,7 +16,7 @@
 //                re-recording of each (0.5 degree noise) must find its original first
 //   memory       VmRSS after the index is built
 //
-//   search_benchmark [--clips 10000,100000] [--queries 200] [--threads 1] ...
+//   search_benchmark [--clips 10000,100000] [--queries 200] [--threads 1] ... (--help)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
-#include "CLI/CLI.hpp"
-#include "absl/strings/str_join.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
 #include "core/asf_reader.h"
 #include "core/codebook_file.h"
 #include "core/quantization.h"
@@ -40,6 +40,7 @@
 #include "tools/clip_list.h"
 #include "tools/clip_set.h"
 #include "tools/motion_corpus.h"
+#include "util/command_line.h"
 
 namespace motionq {
 namespace {
@@ -355,27 +356,54 @@ int Run(const Flags& flags) {
   return 0;
 }
 
+// "1000,10000" as integers of at least `min`; exits 2 (after saying why) on anything else.
+std::vector<int> ParseListOrExit(const std::string& flag, const std::string& text, int min) {
+  std::vector<int> values;
+  for (absl::string_view item : absl::StrSplit(text, ',')) {
+    int value = 0;
+    if (!absl::SimpleAtoi(item, &value) || value < min) {
+      std::fprintf(stderr, "search_benchmark: %s: expected integers of at least %d, got \"%s\"\n",
+                   flag.c_str(), min, std::string(item).c_str());
+      std::exit(2);
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
+Flags ParseFlags(int argc, char** argv) {
+  Flags flags;
+  std::string clips = "10000,100000", candidates = "16,64,256",
+              distractor_sizes = "1000,10000,100000";
+  CommandLine line(
+      "search_benchmark [--clips N,N,...] [--queries N] [--threads N] [--cmu-dir DIR] ...",
+      "Exact and approximate DTW search over an in-process index of clips made from real ones, "
+      "beside brute-force DTW in the same run.");
+  CLI::App& app = line.app();
+  AddText(app, "--clips", &clips, "N,N,...", "database sizes");
+  AddInteger(app, "--queries", &flags.queries, 1, 100000, "N", "queries per size");
+  AddInteger(app, "--brute-force-queries", &flags.brute_force_queries, 0, 100000, "N",
+             "queries also answered by brute force");
+  AddInteger(app, "--k", &flags.k, 1, search::kMaxK, "K", "neighbours per query");
+  AddNumber(app, "--band", &flags.band, 0, 1, "FRACTION", "DTW band");
+  AddInteger(app, "--threads", &flags.threads, 1, 64, "N", "threads per exact search");
+  AddText(app, "--candidates", &candidates, "N,N,...", "approximate modes measured");
+  AddText(app, "--distractor-sizes", &distractor_sizes, "N,N,...",
+          "database sizes of the distractor check");
+  AddText(app, "--cmu-dir", &flags.cmu_dir, "DIR",
+          "folder of ASF/AMC clips the database is made from");
+  AddText(app, "--fallback-skeleton", &flags.fallback_skeleton, "FILE.asf",
+          "skeleton for clips whose subject has none in --cmu-dir");
+  AddText(app, "--codebook", &flags.codebook, "FILE", "codebook file");
+  AddInteger(app, "--seed", &flags.seed, 0, UINT64_MAX, "N", "corpus seed");
+  if (std::optional<int> exit_status = line.ParseMain(argc, argv)) std::exit(*exit_status);
+  flags.clips = ParseListOrExit("--clips", clips, 1);
+  flags.candidates = ParseListOrExit("--candidates", candidates, 1);
+  flags.distractor_sizes = ParseListOrExit("--distractor-sizes", distractor_sizes, 21);
+  return flags;
+}
+
 }  // namespace
 }  // namespace motionq
 
-int main(int argc, char** argv) {
-  motionq::Flags flags;
-  CLI::App app("Exact and approximate DTW search over a realistic in-process index");
-  app.add_option("--clips", flags.clips, "database sizes")->delimiter(',');
-  app.add_option("--queries", flags.queries, "queries per size");
-  app.add_option("--brute-force-queries", flags.brute_force_queries,
-                 "queries also answered by brute force");
-  app.add_option("--k", flags.k, "neighbours per query");
-  app.add_option("--band", flags.band, "DTW band");
-  app.add_option("--threads", flags.threads, "threads per exact search");
-  app.add_option("--candidates", flags.candidates, "approximate modes")->delimiter(',');
-  app.add_option("--distractor-sizes", flags.distractor_sizes, "distractor database sizes")
-      ->delimiter(',');
-  app.add_option("--cmu-dir", flags.cmu_dir, "folder of ASF/AMC clips the corpus is made from");
-  app.add_option("--fallback-skeleton", flags.fallback_skeleton,
-                 "ASF for clips whose subject has none");
-  app.add_option("--codebook", flags.codebook, "codebook file");
-  app.add_option("--seed", flags.seed, "corpus seed");
-  CLI11_PARSE(app, argc, argv);
-  return motionq::Run(flags);
-}
+int main(int argc, char** argv) { return motionq::Run(motionq::ParseFlags(argc, argv)); }

@@ -153,7 +153,7 @@ absl::Status Run(const EvalFlags& flags) {
       std::string(NormalisationKindName(settings.training.normalisation)),
       std::string(HistogramMetricName(settings.search.metric)),
       std::string(search::RerankName(settings.search.rerank)), settings.search.candidates,
-      settings.search.dtw.band_fraction, settings.training.restarts);
+      settings.search.band_fraction, settings.training.restarts);
   std::cout << FormatTable(report, title, seeds);
   const double total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
