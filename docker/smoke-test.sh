@@ -230,7 +230,7 @@ uploads=$(metric 'grpc_server_handled_total{grpc_method="UploadClip",grpc_servic
 searches=$(metric 'grpc_server_handled_total{grpc_method="SearchById",grpc_service="motionq.v1.QueryService",grpc_type="unary",grpc_code="OK"}')
 [ "$searches" = 1 ] || fail "/metrics counts ${searches:-no} searches, expected 1"
 echo "/metrics: $uploads uploads, $searches search, $(metric motionq_clips_indexed) clips indexed"
-pm logs "$container" 2>/dev/null | python3 -c 'import json, sys
+pm logs "$container" 2>&1 | python3 -c 'import json, sys
 lines = [line for line in sys.stdin if line.strip()]
 rpcs = [json.loads(line) for line in lines]
 assert all(isinstance(r, dict) and "time" in r and "level" in r for r in rpcs), "not JSON lines"
