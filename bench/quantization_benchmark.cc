@@ -10,6 +10,7 @@
 #include "core/asf_reader.h"
 #include "core/codebook_file.h"
 #include "core/dtw.h"
+#include "core/feature_layout.h"
 #include "core/knn.h"
 #include "core/quantization.h"
 #include "core/window_features.h"
@@ -62,6 +63,22 @@ void BM_FeaturesOnly(benchmark::State& state) {
   state.SetLabel(std::string(FeatureVariantName(config.variant)));
 }
 BENCHMARK(BM_FeaturesOnly)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+// Feature version 2 (joint rotations from the rig) against version 1 on the same clip, default
+// variant: the rotation vectors cost trigonometry per joint and frame that channel values do not.
+void BM_FeaturesByVersion(benchmark::State& state) {
+  const Motion motion = LongClip(20);
+  const FeatureLayout layout = *FeatureLayoutOf(CmuSkeleton());
+  FeatureConfig config;
+  config.version = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(ExtractFeatures(motion, layout, config));
+  state.SetItemsProcessed(state.iterations() * motion.frame_count());
+  state.SetLabel(config.version == kChannelValueFeatures ? "channel values" : "joint rotations");
+}
+BENCHMARK(BM_FeaturesByVersion)
+    ->Arg(kChannelValueFeatures)
+    ->Arg(kJointRotationFeatures)
+    ->Unit(benchmark::kMicrosecond);
 
 // Histograms of short clips: counts of 10..40 windows over a skewed symbol distribution, so
 // that many clips share a histogram and the k-th distance is tied by thousands of others.

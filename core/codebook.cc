@@ -354,6 +354,7 @@ v1::Codebook Codebook::ToProto() const {
   f->set_window_seconds(features_.window_seconds);
   f->set_stride_seconds(features_.stride_seconds);
   f->set_variant(static_cast<v1::FeatureVariant>(static_cast<int>(features_.variant) + 1));
+  f->set_version(static_cast<std::uint32_t>(features_.version));
   v1::Normalisation* n = proto.mutable_normalisation();
   n->set_kind(normalisation_.kind == NormalisationKind::kZScore
                   ? v1::NORMALISATION_KIND_ZSCORE
@@ -395,6 +396,13 @@ absl::StatusOr<Codebook> Codebook::FromProto(const v1::Codebook& proto) {
   const v1::FeatureConfig& f = proto.features();
   codebook.features_.window_seconds = f.window_seconds();
   codebook.features_.stride_seconds = f.stride_seconds();
+  // Written before versions were recorded: channel values.
+  if (f.version() > static_cast<std::uint32_t>(kJointRotationFeatures)) {
+    return invalid("feature version ", f.version(),
+                   " is newer than this build, which knows versions 1 and 2");
+  }
+  codebook.features_.version =
+      f.version() == 0 ? kChannelValueFeatures : static_cast<int>(f.version());
   if (absl::Status s = ValidateFeatureConfig(codebook.features_); !s.ok()) {
     return invalid(s.message());
   }

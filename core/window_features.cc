@@ -10,6 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "core/feature_layout.h"
 #include "core/internal/double4.h"
 #include "core/internal/largest_eigenvalue.h"
 #include "util/status.h"
@@ -363,6 +364,10 @@ absl::Status ValidateFeatureConfig(const FeatureConfig& config) {
     return absl::InvalidArgumentError(
         absl::StrCat("window stride must be positive seconds, got ", config.stride_seconds));
   }
+  if (config.version != kChannelValueFeatures && config.version != kJointRotationFeatures) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("feature version ", config.version, " is not known (expected 1 or 2)"));
+  }
   return absl::OkStatus();
 }
 
@@ -392,8 +397,8 @@ absl::StatusOr<WindowGeometry> ComputeWindowGeometry(int frame_count, double fps
 
 absl::StatusOr<FeatureMatrix> ExtractFeatures(const Motion& motion, const Skeleton& skeleton,
                                               const FeatureConfig& config, const BodyPartMap& map) {
-  MOTIONQ_ASSIGN_OR_RETURN(BodyPartChannels parts, ResolveBodyParts(skeleton, map));
-  return ExtractFeatures(motion, parts, config);
+  MOTIONQ_ASSIGN_OR_RETURN(FeatureLayout layout, FeatureLayoutOf(skeleton, map));
+  return ExtractFeatures(motion, layout, config);
 }
 
 absl::StatusOr<FeatureMatrix> ExtractFeatures(const Motion& motion, const BodyPartChannels& parts,

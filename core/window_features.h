@@ -41,14 +41,21 @@ enum class FeatureVariant : std::uint8_t {
 std::string_view FeatureVariantName(FeatureVariant variant);
 absl::StatusOr<FeatureVariant> ParseFeatureVariant(std::string_view name);
 
+// The frame matrix the windows are cut from. Version 1: the clip's AMC channel values (ASF/AMC
+// clips only). Version 2: joint rotations (core/rig_features.h), the same for an ASF/AMC and a
+// BVH clip of one motion.
+inline constexpr int kChannelValueFeatures = 1;
+inline constexpr int kJointRotationFeatures = 2;
+
 struct FeatureConfig {
   double window_seconds = 0.5;
   double stride_seconds = 0.125;
   FeatureVariant variant = FeatureVariant::kCenteredVelocityUnwrapped;
+  int version = kChannelValueFeatures;
   friend bool operator==(const FeatureConfig&, const FeatureConfig&) = default;
 };
 
-// InvalidArgument unless window and stride are finite and positive.
+// InvalidArgument unless window and stride are finite and positive and the version is 1 or 2.
 absl::Status ValidateFeatureConfig(const FeatureConfig& config);
 
 struct WindowGeometry {
@@ -61,11 +68,14 @@ struct WindowGeometry {
 absl::StatusOr<WindowGeometry> ComputeWindowGeometry(int frame_count, double fps,
                                                      const FeatureConfig& config);
 
-// One row per window: (torso, arms, legs). InvalidArgument when the motion's channel count
-// does not match the skeleton/parts, when it holds a non-finite value, or as above.
+// One row per window: (torso, arms, legs), under config.version. InvalidArgument when the
+// motion's channel count does not match the skeleton, when it holds a non-finite value, or as
+// above.
 absl::StatusOr<FeatureMatrix> ExtractFeatures(const Motion& motion, const Skeleton& skeleton,
                                               const FeatureConfig& config,
                                               const BodyPartMap& map = CmuBodyPartMap());
+// The windows of a frame matrix whose part columns are `parts` (version 1's channel values, or
+// version 2's rows from core/rig_features.h); config.version is not consulted.
 absl::StatusOr<FeatureMatrix> ExtractFeatures(const Motion& motion, const BodyPartChannels& parts,
                                               const FeatureConfig& config);
 

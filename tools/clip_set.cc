@@ -6,6 +6,7 @@
 #include "core/amc_reader.h"
 #include "core/asf_reader.h"
 #include "core/body_parts.h"
+#include "core/feature_layout.h"
 #include "util/parallel.h"
 #include "util/status.h"
 
@@ -16,18 +17,18 @@ absl::StatusOr<std::vector<LoadedClip>> LoadClips(const std::string& folder,
                                                   const LoadOptions& options) {
   struct LoadedSkeleton {
     Skeleton skeleton;
-    BodyPartChannels parts;
+    FeatureLayout layout;
   };
   std::map<std::string, LoadedSkeleton> skeletons;
   for (const ListedClip& clip : clips) {
     if (skeletons.contains(clip.skeleton)) continue;
     const std::string path = absl::StrCat(folder, "/", clip.skeleton);
     MOTIONQ_ASSIGN_OR_RETURN(Skeleton skeleton, ReadAsfFile(path));
-    absl::StatusOr<BodyPartChannels> parts = ResolveBodyParts(skeleton, CmuBodyPartMap());
-    if (!parts.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": ", parts.status().message()));
+    absl::StatusOr<FeatureLayout> layout = FeatureLayoutOf(skeleton);
+    if (!layout.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": ", layout.status().message()));
     }
-    skeletons.emplace(clip.skeleton, LoadedSkeleton{std::move(skeleton), *std::move(parts)});
+    skeletons.emplace(clip.skeleton, LoadedSkeleton{std::move(skeleton), *std::move(layout)});
   }
 
   std::vector<LoadedClip> loaded(clips.size());
@@ -43,7 +44,7 @@ absl::StatusOr<std::vector<LoadedClip>> LoadClips(const std::string& folder,
       return;
     }
     absl::StatusOr<FeatureMatrix> features =
-        ExtractFeatures(*motion, skeleton.parts, options.features);
+        ExtractFeatures(*motion, skeleton.layout, options.features);
     if (!features.ok()) {
       errors[i] = absl::Status(features.status().code(),
                                absl::StrCat(path, ": ", features.status().message()));

@@ -20,6 +20,10 @@ void AddTrainingFlags(CLI::App& app, TrainingFlags* flags) {
   AddText(app, "--variant", &flags->variant, "NAME",
           "window features: raw (the paper's), centered, centered-velocity or "
           "centered-velocity-unwrapped");
+  AddInteger(app, "--feature-version", &flags->feature_version, kChannelValueFeatures,
+             kJointRotationFeatures, "N",
+             "frame matrix the windows are cut from: 1, the AMC channel values (the paper's); 2, "
+             "joint rotations from forward kinematics (ASF/AMC and BVH alike)");
   AddText(app, "--normalisation", &flags->normalisation, "NAME", "zscore or log-zscore");
   AddChoice(app, "--covariance", &flags->covariance, kCovariances, "KIND",
             "shared variance of the mixture's components");
@@ -37,6 +41,7 @@ absl::StatusOr<TrainingOptions> ToTrainingOptions(const TrainingFlags& flags) {
   absl::StatusOr<FeatureVariant> variant = ParseFeatureVariant(flags.variant);
   if (!variant.ok()) return FlagError("--variant", variant.status());
   options.features.variant = *variant;
+  options.features.version = flags.feature_version;
   absl::StatusOr<NormalisationKind> normalisation = ParseNormalisationKind(flags.normalisation);
   if (!normalisation.ok()) return FlagError("--normalisation", normalisation.status());
   options.normalisation = *normalisation;

@@ -16,6 +16,7 @@ struct TrainingFlags {
   double window_seconds = 0.5;
   double stride_seconds = 0.125;
   std::string variant = "centered-velocity-unwrapped";
+  int feature_version = kChannelValueFeatures;
   std::string normalisation = "log-zscore";
   std::string covariance = "isotropic";
   int restarts = 8;

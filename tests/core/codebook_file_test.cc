@@ -38,6 +38,22 @@ TEST_F(CodebookFileTest, BytesAndFileRoundTrip) {
   std::filesystem::remove(path);
 }
 
+// Codebooks written before feature versions were recorded read as version 1 (channel values);
+// a version 2 codebook keeps its version.
+TEST_F(CodebookFileTest, FeatureVersionRoundTripsAndDefaultsToChannelValues) {
+  v1::Codebook proto = codebook_.ToProto();
+  EXPECT_EQ(proto.features().version(), 1u);
+  proto.mutable_features()->clear_version();
+  absl::StatusOr<Codebook> old = CodebookFromBytes(proto.SerializeAsString());
+  ASSERT_TRUE(old.ok()) << old.status();
+  EXPECT_EQ(old->features().version, kChannelValueFeatures);
+  proto.mutable_features()->set_version(2);
+  absl::StatusOr<Codebook> rotations = CodebookFromBytes(proto.SerializeAsString());
+  ASSERT_TRUE(rotations.ok()) << rotations.status();
+  EXPECT_EQ(rotations->features().version, kJointRotationFeatures);
+  EXPECT_EQ(rotations->ToProto().features().version(), 2u);
+}
+
 TEST_F(CodebookFileTest, MissingFileIsNotFound) {
   absl::StatusOr<Codebook> missing = ReadCodebookFile("/nonexistent/codebook.pb");
   EXPECT_EQ(missing.status().code(), absl::StatusCode::kNotFound);
@@ -84,6 +100,8 @@ TEST_F(CodebookFileTest, InvalidModelsAreRejected) {
       {"window", [](v1::Codebook& c) { c.mutable_features()->set_window_seconds(0); }},
       {"stride", [](v1::Codebook& c) { c.mutable_features()->set_stride_seconds(std::nan("")); }},
       {"covariance", [](v1::Codebook& c) { c.set_covariance(v1::COVARIANCE_KIND_UNSPECIFIED); }},
+      {"feature version 3 is newer than this build",
+       [](v1::Codebook& c) { c.mutable_features()->set_version(3); }},
   };
   for (const auto& [expected, corrupt] : corruptions) {
     v1::Codebook proto = codebook_.ToProto();
