@@ -8,7 +8,9 @@ motionq_library(search
     internal/exact_dtw_search.cc
     internal/range_boxes.cc
     internal/segment_summaries.cc
+    internal/subsequence_dtw.cc
     query.cc
+    subsequence_search.cc
   DEPS
     motionq::core
     motionq::option_names

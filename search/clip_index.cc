@@ -180,6 +180,19 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
   return hits;
 }
 
+absl::StatusOr<std::vector<SegmentMatch>> ClipIndex::FindSegments(
+    const SearchQuery& query, const SegmentSearchOptions& options,
+    SegmentSearchStats* stats) const {
+  std::vector<std::shared_ptr<const IndexedClipInfo>> clips;
+  {
+    std::shared_lock lock = ReaderLock();
+    clips.reserve(clips_.size());
+    for (const auto& [id, clip] : clips_) clips.push_back(clip);
+  }
+  // The entries stay valid without the lock; the search sees the index as it was.
+  return search::FindSegments(query, clips, options, stats);
+}
+
 std::size_t ClipIndex::size() const {
   std::shared_lock lock = ReaderLock();
   return clips_.size();

@@ -29,6 +29,7 @@
 #include "search/indexed_clip.h"
 #include "search/internal/segment_summaries.h"
 #include "search/query.h"
+#include "search/subsequence_search.h"
 
 namespace motionq::search {
 
@@ -51,6 +52,11 @@ class ClipIndex {
   absl::StatusOr<std::vector<SearchHit>> Search(const SearchQuery& query,
                                                 const SearchOptions& options,
                                                 SearchStats* stats = nullptr) const;
+
+  // Segment search (search/subsequence_search.h) over every indexed clip.
+  absl::StatusOr<std::vector<SegmentMatch>> FindSegments(const SearchQuery& query,
+                                                         const SegmentSearchOptions& options,
+                                                         SegmentSearchStats* stats = nullptr) const;
 
   std::size_t size() const;
   std::int64_t codebook_version() const;

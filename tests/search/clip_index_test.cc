@@ -118,6 +118,41 @@ TEST(ClipIndexTest, OwnHistogramIsAtDistanceZeroAndCanBeExcluded) {
   EXPECT_EQ(index.Find(11), nullptr);
 }
 
+TEST(ClipIndexTest, SegmentSearchSeesUpsertsAndRemovals) {
+  std::mt19937 random(2);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  std::vector<FeaturePoint> piece(6);
+  for (FeaturePoint& point : piece) point = {normal(random), normal(random), normal(random)};
+  ClipIndex index;
+  for (int id = 1; id <= 3; ++id) {
+    IndexedClipInfo clip = Clip(id, RandomHistogram(random));
+    clip.features.assign(20, FeaturePoint{5.0f * id, 0, 0});
+    // Clip 2 holds the piece at windows 7..12.
+    if (id == 2) std::copy(piece.begin(), piece.end(), clip.features.begin() + 7);
+    index.Upsert(std::move(clip));
+  }
+  SegmentSearchOptions options;
+  options.k = 1;
+  auto found = index.FindSegments({.features = piece}, options);
+  ASSERT_TRUE(found.ok()) << found.status();
+  ASSERT_EQ(found->size(), 1u);
+  EXPECT_EQ((*found)[0].clip->clip_id, 2);
+  EXPECT_EQ((*found)[0].first_window, 7);
+  EXPECT_EQ((*found)[0].last_window, 12);
+  EXPECT_EQ((*found)[0].distance, 0.0);
+
+  ASSERT_TRUE(index.Remove(2));
+  found = index.FindSegments({.features = piece}, options);
+  ASSERT_TRUE(found.ok()) << found.status();
+  ASSERT_EQ(found->size(), 1u);
+  EXPECT_NE((*found)[0].clip->clip_id, 2);
+  EXPECT_GT((*found)[0].distance, 0.0);
+
+  options.k = 0;
+  EXPECT_EQ(index.FindSegments({.features = piece}, options).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(ClipIndexTest, TagFilterNeedsEveryTag) {
   ClipIndex index;
   Histogram flat;
