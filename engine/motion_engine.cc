@@ -9,7 +9,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/asf_reader.h"
+#include "core/bvh_writer.h"
 #include "core/codebook_file.h"
+#include "core/rig_mapping.h"
 #include "core/window_features.h"
 #include "util/status.h"
 
@@ -68,6 +70,54 @@ std::int64_t FileSizeOrZero(const std::string& path) {
 
 }  // namespace
 
+std::string ClipFormatName(ClipFormat format) {
+  switch (format) {
+    case ClipFormat::kAmc:
+      return "AMC";
+    case ClipFormat::kBvh:
+      return "BVH";
+    case ClipFormat::kStored:
+      break;
+  }
+  return "stored";
+}
+
+std::string ResolvedSkeleton::name() const {
+  return format == ClipFormat::kBvh ? bvh.joints.front().name : skeleton.name;
+}
+
+int ResolvedSkeleton::channel_count() const {
+  return format == ClipFormat::kBvh ? bvh.channel_count() : skeleton.channel_count();
+}
+
+std::string ChannelLayoutOf(const BvhSkeleton& skeleton) {
+  std::string layout;
+  for (const BvhJoint& joint : skeleton.joints) {
+    if (joint.channels.empty()) continue;
+    if (!layout.empty()) layout += ';';
+    absl::StrAppend(&layout, joint.name, ":");
+    for (std::size_t c = 0; c < joint.channels.size(); ++c) {
+      absl::StrAppend(&layout, c == 0 ? "" : ",", std::string(BvhChannelName(joint.channels[c])));
+    }
+  }
+  return layout;
+}
+
+ClipFormat SkeletonFormatOf(std::string_view stored_text) {
+  return stored_text.starts_with("HIERARCHY\n") ? ClipFormat::kBvh : ClipFormat::kAmc;
+}
+
+absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> ResolveBvhSkeleton(BvhSkeleton skeleton) {
+  MOTIONQ_ASSIGN_OR_RETURN(const BodyPartMap map, MapBvhJoints(skeleton));
+  MOTIONQ_ASSIGN_OR_RETURN(FeatureLayout layout, FeatureLayoutOf(skeleton, map));
+  auto resolved = std::make_shared<ResolvedSkeleton>();
+  resolved->format = ClipFormat::kBvh;
+  resolved->text = WriteBvhHierarchy(skeleton);
+  resolved->bvh = std::move(skeleton);
+  resolved->layout = std::move(layout);
+  return resolved;
+}
+
 std::string ChannelLayoutOf(const Skeleton& skeleton) {
   std::string layout;
   for (std::size_t s = 0; s < skeleton.segments.size(); ++s) {
@@ -85,6 +135,21 @@ std::string ChannelLayoutOf(const Skeleton& skeleton) {
 // ---------------------------------------------------------------------------------------------
 // ClipAssembler
 
+namespace {
+
+std::variant<AmcReader, BvhReader> ReaderFor(const ResolvedSkeleton* skeleton,
+                                             const std::string& name, double fps,
+                                             std::size_t max_bytes) {
+  // One byte over the limit is the reader's to see, so that Feed's own check answers first.
+  if (skeleton == nullptr) {
+    return BvhReader(BvhReaderOptions{.source_name = name, .max_bytes = max_bytes + 1});
+  }
+  return AmcReader(skeleton->skeleton,
+                   AmcReaderOptions{.source_name = name, .fps = fps, .max_bytes = max_bytes + 1});
+}
+
+}  // namespace
+
 ClipAssembler::ClipAssembler(std::shared_ptr<const ResolvedSkeleton> skeleton,
                              std::shared_ptr<const ActiveCodebook> codebook, std::string name,
                              double fps, std::size_t max_bytes,
@@ -95,8 +160,7 @@ ClipAssembler::ClipAssembler(std::shared_ptr<const ResolvedSkeleton> skeleton,
       fps_(fps),
       max_bytes_(max_bytes),
       encoding_(std::move(encoding)),
-      reader_(skeleton_->skeleton,
-              AmcReaderOptions{.source_name = name_, .fps = fps, .max_bytes = max_bytes + 1}) {}
+      reader_(ReaderFor(skeleton_.get(), name_, fps, max_bytes)) {}
 
 absl::Status ClipAssembler::Feed(std::string chunk) {
   if (!status_.ok()) return status_;
@@ -108,14 +172,24 @@ absl::Status ClipAssembler::Feed(std::string chunk) {
   }
   auto shared = std::make_shared<const std::string>(std::move(chunk));
   if (encoding_ != nullptr) encoding_->Append(shared);
-  status_ = reader_.Feed(*shared);
+  status_ = std::visit([&shared](auto& reader) { return reader.Feed(*shared); }, reader_);
   return status_;
+}
+
+absl::StatusOr<Motion> ClipAssembler::FinishMotion() {
+  if (AmcReader* amc = std::get_if<AmcReader>(&reader_)) return amc->Finish();
+  MOTIONQ_ASSIGN_OR_RETURN(BvhClip clip, std::get<BvhReader>(reader_).Finish());
+  auto skeleton = ResolveBvhSkeleton(std::move(clip.skeleton));
+  if (!skeleton.ok()) return Annotate(skeleton.status(), name_);
+  skeleton_ = *std::move(skeleton);
+  fps_ = clip.motion.fps;
+  return std::move(clip.motion);
 }
 
 absl::StatusOr<AssembledClip> ClipAssembler::Finish() {
   if (!status_.ok()) return status_;
-  MOTIONQ_ASSIGN_OR_RETURN(Motion motion, reader_.Finish());
-  auto features = ExtractFeatures(motion, skeleton_->parts, codebook_->codebook.features());
+  MOTIONQ_ASSIGN_OR_RETURN(Motion motion, FinishMotion());
+  auto features = ExtractFeatures(motion, skeleton_->layout, codebook_->codebook.features());
   if (!features.ok()) return Annotate(features.status(), name_);
   AssembledClip clip;
   clip.skeleton = skeleton_;
@@ -232,31 +306,48 @@ std::shared_ptr<const ActiveCodebook> MotionEngine::codebook() const {
 // ---------------------------------------------------------------------------------------------
 // Skeletons
 
-absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> MotionEngine::Resolve(
-    std::string_view asf_text, std::int64_t id) {
+namespace {
+
+absl::StatusOr<std::shared_ptr<ResolvedSkeleton>> ResolveAsf(std::string_view asf_text) {
   auto skeleton = ParseAsf(asf_text, AsfReaderOptions{.source_name = "skeleton"});
   if (!skeleton.ok()) return skeleton.status();
-  auto parts = ResolveBodyParts(*skeleton, CmuBodyPartMap());
-  if (!parts.ok()) return Annotate(parts.status(), "skeleton");
+  auto layout = FeatureLayoutOf(*skeleton);
+  if (!layout.ok()) return Annotate(layout.status(), "skeleton");
   auto resolved = std::make_shared<ResolvedSkeleton>();
-  resolved->id = id;
-  resolved->asf_text = std::string(asf_text);
+  resolved->text = std::string(asf_text);
   resolved->skeleton = *std::move(skeleton);
-  resolved->parts = *std::move(parts);
+  resolved->layout = *std::move(layout);
   return resolved;
 }
+
+absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> ResolveStored(std::string_view text,
+                                                                      std::int64_t id) {
+  std::shared_ptr<ResolvedSkeleton> resolved;
+  if (SkeletonFormatOf(text) == ClipFormat::kBvh) {
+    auto skeleton = ParseBvhHierarchy(text, BvhReaderOptions{.source_name = "skeleton"});
+    if (!skeleton.ok()) return skeleton.status();
+    MOTIONQ_ASSIGN_OR_RETURN(auto bvh, ResolveBvhSkeleton(*std::move(skeleton)));
+    resolved = std::make_shared<ResolvedSkeleton>(*bvh);
+  } else {
+    MOTIONQ_ASSIGN_OR_RETURN(resolved, ResolveAsf(text));
+  }
+  resolved->id = id;
+  return resolved;
+}
+
+}  // namespace
 
 absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> MotionEngine::ParseSkeleton(
     std::string_view asf_text) {
   if (asf_text.empty()) return absl::InvalidArgumentError("skeleton: the ASF text is empty");
-  return Resolve(asf_text, 0);
+  return ResolveAsf(asf_text);
 }
 
 absl::StatusOr<SkeletonRegistration> MotionEngine::RegisterSkeleton(std::string_view asf_text) {
   MOTIONQ_ASSIGN_OR_RETURN(auto parsed, ParseSkeleton(asf_text));
   std::lock_guard lock(write_mutex_);
   MOTIONQ_ASSIGN_OR_RETURN(const auto put,
-                           store_->PutSkeleton({parsed->skeleton.name, parsed->asf_text,
+                           store_->PutSkeleton({parsed->skeleton.name, parsed->text,
                                                 ChannelLayoutOf(parsed->skeleton)}));
   auto stored = std::make_shared<ResolvedSkeleton>(*parsed);
   stored->id = put.id;
@@ -280,7 +371,7 @@ absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> MotionEngine::SkeletonBy
         absl::StrCat("unknown skeleton id ", id, ": register the skeleton first"));
   }
   if (!record.ok()) return record.status();
-  MOTIONQ_ASSIGN_OR_RETURN(auto resolved, Resolve(record->asf_text, id));
+  MOTIONQ_ASSIGN_OR_RETURN(auto resolved, ResolveStored(record->asf_text, id));
   std::lock_guard lock(skeleton_mutex_);
   return skeletons_.try_emplace(id, std::move(resolved)).first->second;
 }
@@ -291,6 +382,11 @@ absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> MotionEngine::SkeletonBy
 absl::StatusOr<ClipAssembler> MotionEngine::StartClip(
     std::shared_ptr<const ResolvedSkeleton> skeleton, std::string name, double fps,
     bool for_storage) {
+  if (skeleton->format != ClipFormat::kAmc) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("skeleton ", skeleton->id,
+                     " is a BVH clip's skeleton: upload or search BVH clips as BVH files"));
+  }
   if (fps == 0) fps = kDefaultFps;
   if (!std::isfinite(fps) || fps < 0 || fps > kMaxFps) {
     return absl::InvalidArgumentError(
@@ -306,6 +402,17 @@ absl::StatusOr<ClipAssembler> MotionEngine::StartClip(
                        options_.max_upload_bytes, std::move(encoding));
 }
 
+absl::StatusOr<ClipAssembler> MotionEngine::StartBvhClip(std::string name, bool for_storage) {
+  if (name.empty()) name = "clip";
+  std::unique_ptr<internal::AmcEncodingThread> encoding;
+  if (for_storage) {
+    MOTIONQ_ASSIGN_OR_RETURN(storage::RawAmcEncoder encoder, store_->NewAmcEncoder());
+    encoding = std::make_unique<internal::AmcEncodingThread>(std::move(encoder));
+  }
+  return ClipAssembler(nullptr, codebook(), std::move(name), 0, options_.max_upload_bytes,
+                       std::move(encoding));
+}
+
 absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabels labels) {
   MOTIONQ_RETURN_IF_ERROR(ValidateClipLabels(labels));
   std::sort(labels.tags.begin(), labels.tags.end());
@@ -313,10 +420,12 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
   std::lock_guard lock(write_mutex_);
   std::int64_t skeleton_id = clip.skeleton->id;
   if (skeleton_id == 0) {
-    const Skeleton& skeleton = clip.skeleton->skeleton;
-    MOTIONQ_ASSIGN_OR_RETURN(
-        const auto put,
-        store_->PutSkeleton({skeleton.name, clip.skeleton->asf_text, ChannelLayoutOf(skeleton)}));
+    const ResolvedSkeleton& skeleton = *clip.skeleton;
+    MOTIONQ_ASSIGN_OR_RETURN(const auto put,
+                             store_->PutSkeleton({skeleton.name(), skeleton.text,
+                                                  skeleton.format == ClipFormat::kBvh
+                                                      ? ChannelLayoutOf(skeleton.bvh)
+                                                      : ChannelLayoutOf(skeleton.skeleton)}));
     skeleton_id = put.id;
   }
   // The codebook may have been switched since the clip was featurised; the feature
@@ -347,6 +456,7 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
   stored.skeleton_id = skeleton_id;
   stored.codebook_version = codebook->version;
   stored.frame_count = clip.frame_count;
+  stored.fps = clip.fps;
   if (put.already_existed) {
     // Same bytes, skeleton and name: report what is stored (its own labels may differ).
     MOTIONQ_ASSIGN_OR_RETURN(storage::Quantization existing,
@@ -371,6 +481,7 @@ absl::StatusOr<ClipDetails> MotionEngine::GetClip(std::int64_t clip_id, bool wit
   if (!record.ok()) return record.status();
   const std::int64_t version = codebook()->version;
   ClipDetails details;
+  MOTIONQ_ASSIGN_OR_RETURN(details.format, FormatOf(*record));
   details.record = *std::move(record);
   details.codebook_version = version;
   auto indexed = index_.Find(clip_id);
@@ -395,6 +506,7 @@ absl::StatusOr<ClipListing> MotionEngine::ListClips(const storage::ClipFilter& f
   for (storage::ClipRecord& record : page.clips) {
     ClipDetails details;
     details.codebook_version = version;
+    MOTIONQ_ASSIGN_OR_RETURN(details.format, FormatOf(record));
     if (auto indexed = index_.Find(record.id)) {
       details.histogram = indexed->histogram;
     } else {
@@ -408,6 +520,11 @@ absl::StatusOr<ClipListing> MotionEngine::ListClips(const storage::ClipFilter& f
     listing.clips.push_back(std::move(details));
   }
   return listing;
+}
+
+absl::StatusOr<ClipFormat> MotionEngine::FormatOf(const storage::ClipRecord& record) {
+  MOTIONQ_ASSIGN_OR_RETURN(auto skeleton, SkeletonById(record.metadata.skeleton_id));
+  return skeleton->format;
 }
 
 absl::Status MotionEngine::DeleteClip(std::int64_t clip_id) {
@@ -539,17 +656,22 @@ absl::StatusOr<storage::SkeletonRecord> MotionEngine::GetSkeleton(std::int64_t s
 
 absl::StatusOr<ClipExport> MotionEngine::ExportClip(std::int64_t clip_id, ClipFormat format) {
   MOTIONQ_ASSIGN_OR_RETURN(ClipDetails clip, GetClip(clip_id, /*with_runs=*/false));
+  if (format == ClipFormat::kStored) format = clip.format;
+  if (format != clip.format) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("clip ", clip_id, " is a ", ClipFormatName(clip.format),
+                     " clip and cannot be exported as ", ClipFormatName(format)));
+  }
   if (!clip.record.has_raw_amc) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("clip ", clip_id,
-                     " was stored without its AMC bytes (the server ran with --retain-raw off)"));
+    return absl::FailedPreconditionError(absl::StrCat(
+        "clip ", clip_id, " was stored without its bytes (the server ran with --retain-raw off)"));
   }
   auto bytes = store_->OpenRawAmc(clip_id);
   if (absl::IsNotFound(bytes.status())) {
     return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
   }
   if (!bytes.ok()) return bytes.status();
-  return ClipExport{std::move(clip), ClipFormat::kAmc, *std::move(bytes)};
+  return ClipExport{std::move(clip), format, *std::move(bytes)};
 }
 
 absl::StatusOr<std::unique_ptr<storage::DatabaseSnapshot>> MotionEngine::Backup(

@@ -10,6 +10,11 @@
 // changes in the same order as the database. Reads (searches, GetClip, ListClips, GetStats,
 // ExportClip, Backup) take no writer lock and run concurrently with everything.
 //
+// Clips come as ASF/AMC (a skeleton registered or given with the clip, then the AMC text) or as
+// BVH (the file holds its skeleton: its joints are placed in body parts by name,
+// core/rig_mapping.h, and the HIERARCHY section is stored as the clip's skeleton, so clips of
+// one rig share it). A clip's format is its skeleton's.
+//
 // Error codes: INVALID_ARGUMENT (bad skeleton, clip or request; the reader's "<name>:<line>:
 // reason" message is kept), FAILED_PRECONDITION (unknown skeleton id; too little data to train),
 // NOT_FOUND (unknown clip), RESOURCE_EXHAUSTED (upload over the byte limit), and the storage
@@ -28,13 +33,17 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <variant>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "core/amc_reader.h"
 #include "core/body_parts.h"
+#include "core/bvh_reader.h"
+#include "core/bvh_skeleton.h"
 #include "core/codebook.h"
+#include "core/feature_layout.h"
 #include "core/histogram_distance.h"
 #include "core/quantization.h"
 #include "core/skeleton.h"
@@ -52,17 +61,32 @@ struct EngineOptions {
   // Codebook installed as version 1 (and made active) when the database has no active one.
   std::string default_codebook_path;
   bool retain_raw_amc = true;
-  // Largest AMC upload in bytes.
+  // Largest clip upload (AMC or BVH) in bytes.
   std::size_t max_upload_bytes = std::size_t{64} << 20;
 };
 
-// A parsed skeleton with its body-part columns. `id` is 0 for a skeleton that came inline with
-// a request and is not (yet) stored; then `asf_text` holds its source.
+// A motion file format an upload or an export is in.
+enum class ClipFormat {
+  kStored,  // exports: the format the clip was uploaded in
+  kAmc,
+  kBvh,
+};
+
+// "AMC", "BVH" (kStored: "stored").
+std::string ClipFormatName(ClipFormat format);
+
+// A parsed skeleton with its feature layout. `id` is 0 for a skeleton that came with a request
+// and is not (yet) stored; `text` is what is (or would be) stored: the ASF text, or for a BVH
+// the HIERARCHY section as WriteBvhHierarchy writes it.
 struct ResolvedSkeleton {
   std::int64_t id = 0;
-  std::string asf_text;
-  Skeleton skeleton;
-  BodyPartChannels parts;
+  ClipFormat format = ClipFormat::kAmc;  // kAmc: an ASF skeleton; kBvh: a BVH's
+  std::string text;
+  Skeleton skeleton;  // kAmc
+  BvhSkeleton bvh;    // kBvh
+  FeatureLayout layout;
+  std::string name() const;  // the ASF's :name, a BVH's root joint
+  int channel_count() const;
 };
 
 struct ActiveCodebook {
@@ -74,7 +98,7 @@ struct ActiveCodebook {
 struct AssembledClip {
   std::shared_ptr<const ResolvedSkeleton> skeleton;
   std::shared_ptr<const ActiveCodebook> codebook;  // whose FeatureConfig made `features`
-  storage::EncodedAmc amc;                         // empty unless started for storage
+  storage::EncodedAmc amc;  // the uploaded bytes (AMC or BVH); empty unless started for storage
   double fps = 0;
   int frame_count = 0;
   FeatureMatrix features;
@@ -83,8 +107,8 @@ struct AssembledClip {
 
 class MotionEngine;
 
-// Receives one clip's AMC text in chunks and parses each as it arrives. For storage, the bytes
-// are also hashed and compressed as they arrive, on a second thread, and not kept. Not
+// Receives one clip's AMC or BVH text in chunks and parses each as it arrives. For storage, the
+// bytes are also hashed and compressed as they arrive, on a second thread, and not kept. Not
 // thread-safe; one per upload.
 class ClipAssembler {
  public:
@@ -94,9 +118,11 @@ class ClipAssembler {
 
  private:
   friend class MotionEngine;
+  // `skeleton` null: a BVH clip.
   ClipAssembler(std::shared_ptr<const ResolvedSkeleton> skeleton,
                 std::shared_ptr<const ActiveCodebook> codebook, std::string name, double fps,
                 std::size_t max_bytes, std::unique_ptr<internal::AmcEncodingThread> encoding);
+  absl::StatusOr<Motion> FinishMotion();
 
   std::shared_ptr<const ResolvedSkeleton> skeleton_;
   std::shared_ptr<const ActiveCodebook> codebook_;
@@ -105,7 +131,7 @@ class ClipAssembler {
   std::size_t max_bytes_;
   std::size_t bytes_ = 0;
   std::unique_ptr<internal::AmcEncodingThread> encoding_;  // null unless for storage
-  AmcReader reader_;
+  std::variant<AmcReader, BvhReader> reader_;
   absl::Status status_;
 };
 
@@ -133,12 +159,14 @@ struct StoredClip {
   std::int64_t skeleton_id = 0;
   std::int64_t codebook_version = 0;
   int frame_count = 0;
+  double fps = 0;
   std::vector<SymbolRun> runs;
   Histogram histogram{};
 };
 
 struct ClipDetails {
   storage::ClipRecord record;
+  ClipFormat format = ClipFormat::kAmc;  // never kStored
   std::int64_t codebook_version = 0;
   std::vector<SymbolRun> runs;
   Histogram histogram{};
@@ -176,12 +204,6 @@ struct TrainResult {
   double log_likelihood = 0;
 };
 
-// A motion file format an export can be asked for.
-enum class ClipFormat {
-  kStored,  // the format the clip was uploaded in
-  kAmc,
-};
-
 // A stored clip on its way out: its details (without runs) and its bytes, read a piece at a
 // time. In the clip's own format the bytes are the uploaded ones and `bytes.content_hash()` is
 // their SHA-256.
@@ -210,16 +232,21 @@ class MotionEngine {
   static absl::StatusOr<std::unique_ptr<MotionEngine>> Open(const EngineOptions& options);
   ~MotionEngine();
 
+  // ASF skeletons only (a BVH clip's skeleton is stored with the clip).
   absl::StatusOr<SkeletonRegistration> RegisterSkeleton(std::string_view asf_text);
   // FAILED_PRECONDITION for an unknown id.
   absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> SkeletonById(std::int64_t id);
-  // Parses without storing.
+  // Parses an ASF skeleton without storing it.
   absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> ParseSkeleton(std::string_view asf_text);
 
-  // `name` appears in error messages; fps 0 means 120. Encodes the bytes for storage only when
-  // `for_storage` (uploads), not for examples.
+  // An AMC clip of `skeleton` (INVALID_ARGUMENT for a BVH skeleton). `name` appears in error
+  // messages; fps 0 means 120. Encodes the bytes for storage only when `for_storage` (uploads),
+  // not for examples.
   absl::StatusOr<ClipAssembler> StartClip(std::shared_ptr<const ResolvedSkeleton> skeleton,
                                           std::string name, double fps, bool for_storage);
+  // A BVH clip: its skeleton and frame rate come from the file. INVALID_ARGUMENT at Finish when
+  // the joints cannot be placed in body parts (the message names them).
+  absl::StatusOr<ClipAssembler> StartBvhClip(std::string name, bool for_storage);
 
   absl::StatusOr<StoredClip> StoreClip(AssembledClip clip, ClipLabels labels);
   absl::StatusOr<ClipDetails> GetClip(std::int64_t clip_id, bool with_runs);
@@ -237,7 +264,7 @@ class MotionEngine {
   // The stored skeleton (its ASF text as registered). NOT_FOUND for an unknown id.
   absl::StatusOr<storage::SkeletonRecord> GetSkeleton(std::int64_t skeleton_id);
   // NOT_FOUND for an unknown clip; FAILED_PRECONDITION when the clip was stored without its
-  // bytes (retain_raw_amc off). Every stored clip is AMC, so both formats give its own bytes.
+  // bytes (retain_raw_amc off); INVALID_ARGUMENT for a format the clip cannot be given in.
   absl::StatusOr<ClipExport> ExportClip(std::int64_t clip_id, ClipFormat format);
   // A consistent copy of the database taken while everything else goes on (MotionStore::
   // Snapshot; no writer lock is held). `keep_going` may stop it between steps.
@@ -266,8 +293,7 @@ class MotionEngine {
   absl::Status ActivateLocked(std::int64_t version, const Codebook& codebook,
                               int* requantized_count);
   absl::Status ReloadIndexLocked();
-  absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> Resolve(std::string_view asf_text,
-                                                                  std::int64_t id);
+  absl::StatusOr<ClipFormat> FormatOf(const storage::ClipRecord& record);
   absl::StatusOr<SearchResult> Search(const search::SearchQuery& query,
                                       std::optional<std::int64_t> exclude,
                                       const SearchParams& params, std::int64_t codebook_version);
@@ -289,8 +315,18 @@ class MotionEngine {
   std::atomic<std::int64_t> ingested_frames_{0};
 };
 
-// "root:tx,ty,tz,rx,ry,rz;lowerback:rx,ry,rz;..." as storage records it.
+// "root:tx,ty,tz,rx,ry,rz;lowerback:rx,ry,rz;..." as storage records it; for a BVH
+// "Hips:Xposition,...,Xrotation;...".
 std::string ChannelLayoutOf(const Skeleton& skeleton);
+std::string ChannelLayoutOf(const BvhSkeleton& skeleton);
+
+// A stored skeleton's format, from its text: kBvh for a BVH's HIERARCHY section (which no ASF
+// begins with), else kAmc.
+ClipFormat SkeletonFormatOf(std::string_view stored_text);
+
+// The skeleton of a BVH clip, as SkeletonById gives it for its stored text. INVALID_ARGUMENT naming
+// the joints the rig mapping cannot place.
+absl::StatusOr<std::shared_ptr<const ResolvedSkeleton>> ResolveBvhSkeleton(BvhSkeleton skeleton);
 
 }  // namespace motionq::engine
 

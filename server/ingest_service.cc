@@ -53,6 +53,7 @@ grpc::Status IngestServiceImpl::UploadClip(grpc::ServerContext* context,
   ToProto(stored->runs, response->mutable_symbols());
   response->set_codebook_version(stored->codebook_version);
   response->set_skeleton_id(stored->skeleton_id);
+  response->set_fps(stored->fps);
   return grpc::Status::OK;
 }
 
@@ -110,6 +111,7 @@ grpc::Status IngestServiceImpl::GetSkeleton(grpc::ServerContext* context,
   response->set_skeleton_id(skeleton->id);
   response->set_name(skeleton->name);
   response->set_asf_text(skeleton->asf_text);
+  response->set_format(ClipFormatToProto(engine::SkeletonFormatOf(skeleton->asf_text)));
   return grpc::Status::OK;
 }
 

@@ -4,8 +4,8 @@
 #include <charconv>
 
 #include "absl/strings/str_cat.h"
-#include "util/status.h"
 #include "google/protobuf/util/time_util.h"
+#include "util/status.h"
 
 namespace motionq::server {
 namespace {
@@ -49,6 +49,7 @@ void ToProto(const engine::ClipDetails& clip, v1::ClipSummary* proto) {
   proto->set_codebook_version(clip.codebook_version);
   ToProto(clip.histogram, proto->mutable_histogram());
   proto->set_window_count(static_cast<std::uint32_t>(record.window_count));
+  proto->set_format(ClipFormatToProto(clip.format));
 }
 
 void ToProto(const engine::SearchResult& result, const engine::SearchParams& params,
@@ -191,6 +192,8 @@ absl::StatusOr<engine::ClipFormat> ClipFormatFromProto(v1::ClipFormat format) {
       return engine::ClipFormat::kStored;
     case v1::CLIP_FORMAT_AMC:
       return engine::ClipFormat::kAmc;
+    case v1::CLIP_FORMAT_BVH:
+      return engine::ClipFormat::kBvh;
     default:
       return absl::InvalidArgumentError(
           absl::StrCat("unknown clip format ", static_cast<int>(format)));
@@ -198,7 +201,15 @@ absl::StatusOr<engine::ClipFormat> ClipFormatFromProto(v1::ClipFormat format) {
 }
 
 v1::ClipFormat ClipFormatToProto(engine::ClipFormat format) {
-  return format == engine::ClipFormat::kAmc ? v1::CLIP_FORMAT_AMC : v1::CLIP_FORMAT_UNSPECIFIED;
+  switch (format) {
+    case engine::ClipFormat::kAmc:
+      return v1::CLIP_FORMAT_AMC;
+    case engine::ClipFormat::kBvh:
+      return v1::CLIP_FORMAT_BVH;
+    case engine::ClipFormat::kStored:
+      break;
+  }
+  return v1::CLIP_FORMAT_UNSPECIFIED;
 }
 
 }  // namespace motionq::server

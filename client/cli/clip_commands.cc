@@ -29,6 +29,7 @@ std::string TagsText(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
 struct UploadFlags {
   std::string asf;
   std::string amc;
+  std::string bvh;
   std::string name;
   std::string label;
   std::string subject;
@@ -40,21 +41,29 @@ int RunUpload(CommandContext& context, const UploadFlags& flags) {
   absl::StatusOr<std::vector<v1::Tag>> tags = ParseTags(flags.tags);
   if (!tags.ok()) return UsageError(context, tags.status().message());
 
-  const std::string& amc_path = flags.amc;
-  absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
-  if (!asf_text.ok()) return ReportError(context, "upload", asf_text.status());
+  const bool bvh = !flags.bvh.empty();
+  if (!bvh && (flags.asf.empty() || flags.amc.empty())) {
+    return UsageError(context, "give --bvh FILE, or both --asf and --amc");
+  }
+  const std::string& clip_path = bvh ? flags.bvh : flags.amc;
   v1::ClipMetadata metadata;
-  metadata.set_name(flags.name.empty() ? std::filesystem::path(amc_path).filename().string()
+  metadata.set_name(flags.name.empty() ? std::filesystem::path(clip_path).filename().string()
                                        : flags.name);
-  metadata.set_asf_text(*std::move(asf_text));
-  metadata.set_fps(flags.fps);
+  if (bvh) {
+    metadata.set_format(v1::CLIP_FORMAT_BVH);
+  } else {
+    absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
+    if (!asf_text.ok()) return ReportError(context, "upload", asf_text.status());
+    metadata.set_asf_text(*std::move(asf_text));
+    metadata.set_fps(flags.fps);
+  }
   metadata.set_label(flags.label);
   metadata.set_subject(flags.subject);
   for (v1::Tag& tag : *tags) *metadata.add_tags() = std::move(tag);
 
-  absl::StatusOr<v1::UploadClipResponse> response = context.client.UploadClip(metadata, amc_path);
+  absl::StatusOr<v1::UploadClipResponse> response = context.client.UploadClip(metadata, clip_path);
   if (!response.ok())
-    return ReportError(context, absl::StrCat("upload ", amc_path), response.status());
+    return ReportError(context, absl::StrCat("upload ", clip_path), response.status());
   uint64_t windows = 0;
   for (const v1::SymbolRun& run : response->symbols()) windows += run.length();
   if (context.json) {
@@ -63,7 +72,9 @@ int RunUpload(CommandContext& context, const UploadFlags& flags) {
                        {"name", metadata.name()},
                        {"label", metadata.label()},
                        {"subject", metadata.subject()},
+                       {"format", bvh ? "bvh" : "amc"},
                        {"frames", response->frame_count()},
+                       {"fps", response->fps()},
                        {"windows", windows},
                        {"skeleton_id", response->skeleton_id()},
                        {"codebook_version", response->codebook_version()},
@@ -76,7 +87,7 @@ int RunUpload(CommandContext& context, const UploadFlags& flags) {
       "id         %d (%s)\nname       %s\nframes     %d (%s)\nwindows    %d\n"
       "skeleton   %d\ncodebook   %d\nsymbols    %s\nhistogram  %s\n",
       response->clip_id(), response->created() ? "new" : "already stored", metadata.name(),
-      response->frame_count(), DurationText(response->frame_count(), flags.fps), windows,
+      response->frame_count(), DurationText(response->frame_count(), response->fps()), windows,
       response->skeleton_id(), response->codebook_version(), RunLengthText(response->symbols()),
       HistogramText(response->histogram()));
   return kExitOk;
@@ -93,12 +104,12 @@ int RunGet(CommandContext& context, int64_t id) {
     return kExitOk;
   }
   context.out << absl::StrFormat(
-      "id         %d\nname       %s\nlabel      %s\nsubject    %s\ntags       %s\n"
-      "frames     %d at %g fps (%s)\nwindows    %d\nskeleton   %d\ncreated    %s\n"
-      "codebook   %d\nsymbols    %s\nhistogram  %s\n",
-      clip.clip_id(), clip.name(), clip.label(), clip.subject(), TagsText(clip.tags()),
-      clip.frame_count(), clip.fps(), DurationText(clip.frame_count(), clip.fps()),
-      clip.window_count(), clip.skeleton_id(),
+      "id         %d\nname       %s\nformat     %s\nlabel      %s\nsubject    %s\n"
+      "tags       %s\nframes     %d at %g fps (%s)\nwindows    %d\nskeleton   %d\n"
+      "created    %s\ncodebook   %d\nsymbols    %s\nhistogram  %s\n",
+      clip.clip_id(), clip.name(), ClipFormatText(clip.format()), clip.label(), clip.subject(),
+      TagsText(clip.tags()), clip.frame_count(), clip.fps(),
+      DurationText(clip.frame_count(), clip.fps()), clip.window_count(), clip.skeleton_id(),
       clip.has_created_at() ? google::protobuf::util::TimeUtil::ToString(clip.created_at()) : "",
       clip.codebook_version(), RunLengthText(response->symbols()), HistogramText(clip.histogram()));
   return kExitOk;
@@ -144,13 +155,15 @@ int RunList(CommandContext& context, const ListFlags& flags) {
   }
   TablePrinter table({{"id", TablePrinter::Align::kRight},
                       {"name"},
+                      {"format"},
                       {"label"},
                       {"subject"},
                       {"frames", TablePrinter::Align::kRight},
                       {"seconds", TablePrinter::Align::kRight},
                       {"windows", TablePrinter::Align::kRight}});
   for (const v1::ClipSummary& clip : clips) {
-    table.AddRow({absl::StrCat(clip.clip_id()), clip.name(), clip.label(), clip.subject(),
+    table.AddRow({absl::StrCat(clip.clip_id()), clip.name(),
+                  std::string(ClipFormatText(clip.format())), clip.label(), clip.subject(),
                   absl::StrCat(clip.frame_count()),
                   absl::StrFormat("%.2f", clip.frame_count() / (clip.fps() > 0 ? clip.fps() : 120)),
                   absl::StrCat(clip.window_count())});
@@ -184,22 +197,25 @@ CommandRunner DeclareClipIdCommand(CLI::App& app, int (*run)(CommandContext&, in
 
 Command UploadCommand() {
   return {.name = "upload",
-          .brief = "upload one clip (ASF skeleton + AMC motion)",
-          .usage = "upload --asf SKELETON.asf --amc CLIP.amc [options]",
+          .brief = "upload one clip (ASF skeleton + AMC motion, or a BVH file)",
+          .usage = "upload (--asf SKELETON.asf --amc CLIP.amc | --bvh CLIP.bvh) [options]",
           .summary =
-              "Uploads one AMC clip with its ASF skeleton. Prints the clip's id, frame "
-              "count and run-length symbol sequence (an identical clip already stored "
-              "is returned, not stored twice).",
+              "Uploads one AMC clip with its ASF skeleton, or one BVH file (skeleton and frame "
+              "rate included). Prints the clip's id, frame count and run-length symbol "
+              "sequence (an identical clip already stored is returned, not stored twice).",
           .default_deadline = absl::Seconds(120),
           .declare = [](CLI::App& app) -> CommandRunner {
             auto flags = std::make_shared<UploadFlags>();
-            AddText(app, "--asf", &flags->asf, "FILE", "ASF skeleton the clip was recorded with")
-                ->required();
-            AddText(app, "--amc", &flags->amc, "FILE", "AMC motion file")->required();
-            AddText(app, "--name", &flags->name, "NAME", "clip name (default: the AMC file name)");
+            CLI::Option* asf = AddText(app, "--asf", &flags->asf, "FILE",
+                                       "ASF skeleton the clip was recorded with");
+            CLI::Option* amc = AddText(app, "--amc", &flags->amc, "FILE", "AMC motion file");
+            CLI::Option* bvh = AddText(app, "--bvh", &flags->bvh, "FILE", "BVH motion file");
+            AddText(app, "--name", &flags->name, "NAME", "clip name (default: the file name)");
             AddText(app, "--label", &flags->label, "LABEL", "category label, e.g. walk");
             AddText(app, "--subject", &flags->subject, "SUBJECT", "subject identifier");
-            AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the AMC file");
+            CLI::Option* fps =
+                AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the AMC file");
+            bvh->excludes(asf)->excludes(amc)->excludes(fps);
             AddTexts(app, "--tag", &flags->tags, "KEY=VALUE", "annotate the clip");
             return [flags](CommandContext& context) { return RunUpload(context, *flags); };
           }};

@@ -99,13 +99,16 @@ bool UsableFileName(absl::string_view name) {
   });
 }
 
-// The clip's name when it is a usable .amc file name, else one made from it; unique in `taken`.
+// The clip's name when it is a usable file name with its format's extension (.amc, .bvh), else
+// one made from it; unique in `taken`.
 std::string FileNameFor(const v1::ClipSummary& clip, std::set<std::string>& taken) {
+  const std::string extension = absl::StrCat(".", ClipFormatText(clip.format()));
   std::string name = clip.name();
   if (!UsableFileName(name)) name = absl::StrCat("clip-", clip.clip_id());
-  if (!absl::EndsWithIgnoreCase(name, ".amc")) absl::StrAppend(&name, ".amc");
+  if (!absl::EndsWithIgnoreCase(name, extension)) absl::StrAppend(&name, extension);
   if (taken.contains(name)) {
-    name = absl::StrCat(name.substr(0, name.size() - 4), "-", clip.clip_id(), ".amc");
+    name = absl::StrCat(name.substr(0, name.size() - extension.size()), "-", clip.clip_id(),
+                        extension);
   }
   taken.insert(name);
   return name;
@@ -194,13 +197,16 @@ int RunExportDir(CommandContext& context, const ExportDirFlags& flags) {
     Exported& outcome = outcomes.emplace_back();
     outcome.clip = clip;
     outcome.file = FileNameFor(clip, taken);
-    const std::string skeleton_file = absl::StrCat("skeleton-", clip.skeleton_id(), ".asf");
+    // A BVH file holds its skeleton and frame rate.
+    const bool bvh = clip.format() == v1::CLIP_FORMAT_BVH;
+    const std::string skeleton_file =
+        bvh ? "" : absl::StrCat("skeleton-", clip.skeleton_id(), ".asf");
     LabelEntry entry{clip.label(), skeleton_file, clip.fps(), clip.subject(), {}};
     for (const v1::Tag& tag : clip.tags()) entry.tags.emplace_back(tag.key(), tag.value());
     absl::StatusOr<std::string> line = FormatLabelsLine(outcome.file, entry);
     if (!line.ok()) {
       outcome.status = line.status();
-    } else {
+    } else if (!bvh) {
       auto [skeleton, first] = skeletons.try_emplace(clip.skeleton_id());
       if (first) {
         absl::StatusOr<v1::GetSkeletonResponse> asf =

@@ -2,6 +2,7 @@
 
 #include <google/protobuf/util/time_util.h>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -66,6 +67,23 @@ Json SymbolsJson(const SymbolRuns& runs) {
   return json;
 }
 
+absl::string_view ClipFormatText(v1::ClipFormat format) {
+  switch (format) {
+    case v1::CLIP_FORMAT_AMC:
+      return "amc";
+    case v1::CLIP_FORMAT_BVH:
+      return "bvh";
+    default:
+      return "stored";
+  }
+}
+
+absl::StatusOr<v1::ClipFormat> ParseClipFormat(absl::string_view name) {
+  if (absl::EqualsIgnoreCase(name, "amc")) return v1::CLIP_FORMAT_AMC;
+  if (absl::EqualsIgnoreCase(name, "bvh")) return v1::CLIP_FORMAT_BVH;
+  return absl::InvalidArgumentError(absl::StrCat("unknown format '", name, "': amc or bvh"));
+}
+
 Json ClipJson(const v1::ClipSummary& clip) {
   Json tags = Json::object();
   for (const v1::Tag& tag : clip.tags()) tags[tag.key()] = tag.value();
@@ -78,6 +96,7 @@ Json ClipJson(const v1::ClipSummary& clip) {
           {"frames", clip.frame_count()},
           {"duration_seconds", clip.frame_count() / (clip.fps() > 0 ? clip.fps() : 120.0)},
           {"windows", clip.window_count()},
+          {"format", ClipFormatText(clip.format())},
           {"skeleton_id", clip.skeleton_id()},
           {"created_at", clip.has_created_at()
                              ? Json(google::protobuf::util::TimeUtil::ToString(clip.created_at()))

@@ -43,6 +43,11 @@ Json ClipJson(const v1::ClipSummary& clip);
 
 // The names of util/option_names.h ("chi-square", ...); and back, old names included
 // (INVALID_ARGUMENT for another name).
+// "amc", "bvh"; "stored" for CLIP_FORMAT_UNSPECIFIED.
+absl::string_view ClipFormatText(v1::ClipFormat format);
+// "amc" or "bvh" (any case).
+absl::StatusOr<v1::ClipFormat> ParseClipFormat(absl::string_view name);
+
 absl::string_view MetricName(v1::Metric metric);
 absl::StatusOr<v1::Metric> ParseMetric(absl::string_view name);
 // "none", "dtw-features", "dtw-symbols"; and back.

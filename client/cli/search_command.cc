@@ -1,4 +1,5 @@
-// search: nearest stored clips to a stored clip (--id) or to an example clip (--asf/--amc).
+// search: nearest stored clips to a stored clip (--id) or to an example clip (--asf/--amc or
+// --bvh).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -67,6 +68,7 @@ struct SearchFlags {
   int64_t id = 0;  // 0: not given
   std::string asf;
   std::string amc;
+  std::string bvh;
   double fps = 120;
   int top_k = 5;
   std::string metric = "chi-square";
@@ -79,11 +81,12 @@ struct SearchFlags {
 
 int RunSearch(CommandContext& context, const SearchFlags& flags) {
   const bool by_id = flags.id > 0;
-  const bool by_example = !flags.asf.empty() || !flags.amc.empty();
+  const bool by_bvh = !flags.bvh.empty();
+  const bool by_example = !flags.asf.empty() || !flags.amc.empty() || by_bvh;
   if (by_id == by_example) {
-    return UsageError(context, "give either --id ID or both --asf and --amc");
+    return UsageError(context, "give either --id ID, or --bvh FILE, or both --asf and --amc");
   }
-  if (by_example && (flags.asf.empty() || flags.amc.empty())) {
+  if (by_example && !by_bvh && (flags.asf.empty() || flags.amc.empty())) {
     return UsageError(context, "--asf and --amc go together");
   }
   absl::StatusOr<v1::ClipFilter> filter = ParseFilter(flags.filter);
@@ -106,16 +109,20 @@ int RunSearch(CommandContext& context, const SearchFlags& flags) {
     *request.mutable_options() = options;
     response = context.client.SearchById(request);
   } else {
-    const std::string& amc_path = flags.amc;
-    query_name = std::filesystem::path(amc_path).filename().string();
-    absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
-    if (!asf_text.ok()) return ReportError(context, "search", asf_text.status());
+    const std::string& clip_path = by_bvh ? flags.bvh : flags.amc;
+    query_name = std::filesystem::path(clip_path).filename().string();
     v1::ExampleMetadata metadata;
-    metadata.set_asf_text(*std::move(asf_text));
-    metadata.set_fps(flags.fps);
+    if (by_bvh) {
+      metadata.set_format(v1::CLIP_FORMAT_BVH);
+    } else {
+      absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
+      if (!asf_text.ok()) return ReportError(context, "search", asf_text.status());
+      metadata.set_asf_text(*std::move(asf_text));
+      metadata.set_fps(flags.fps);
+    }
     metadata.set_name(query_name);
     *metadata.mutable_options() = options;
-    response = context.client.SearchByExample(metadata, amc_path);
+    response = context.client.SearchByExample(metadata, clip_path);
   }
   if (!response.ok()) return ReportError(context, "search", response.status());
 
@@ -155,19 +162,25 @@ int RunSearch(CommandContext& context, const SearchFlags& flags) {
 Command SearchCommand() {
   return {.name = "search",
           .brief = "find the clips nearest to a stored or an example clip",
-          .usage = "search (--id ID | --asf SKELETON.asf --amc CLIP.amc) [-k N] [options]",
+          .usage =
+              "search (--id ID | --asf SKELETON.asf --amc CLIP.amc | --bvh CLIP.bvh) [-k N] "
+              "[options]",
           .summary =
-              "Finds the stored clips whose symbol histograms are nearest to a stored clip's "
-              "(--id) or to an example clip's (--asf/--amc, not stored). Prints rank, id, "
-              "name, label and distance, closest first.",
+              "Finds the stored clips nearest to a stored clip (--id) or to an example clip "
+              "(--asf/--amc or --bvh, not stored). Prints rank, id, name, label and distance, "
+              "closest first.",
           .declare = [](CLI::App& app) -> CommandRunner {
             auto flags = std::make_shared<SearchFlags>();
             AddInteger(app, "--id", &flags->id, 1, INT64_MAX, "ID",
                        "use the stored clip ID as the query")
                 ->default_str("");
-            AddText(app, "--asf", &flags->asf, "FILE", "skeleton of the example clip");
-            AddText(app, "--amc", &flags->amc, "FILE", "example clip");
-            AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the example clip");
+            CLI::Option* asf =
+                AddText(app, "--asf", &flags->asf, "FILE", "skeleton of the example AMC clip");
+            CLI::Option* amc = AddText(app, "--amc", &flags->amc, "FILE", "example AMC clip");
+            CLI::Option* bvh = AddText(app, "--bvh", &flags->bvh, "FILE", "example BVH clip");
+            CLI::Option* fps = AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS",
+                                         "frame rate of the example AMC clip");
+            bvh->excludes(asf)->excludes(amc)->excludes(fps);
             AddInteger(app, "-k,--top-k", &flags->top_k, 1, 1000, "N", "number of hits");
             AddChoice(app, "--metric", &flags->metric, kMetricNames, "NAME", "histogram distance");
             AddChoice(app, "--rerank", &flags->rerank, kRerankNames, "NAME",

@@ -1,4 +1,4 @@
-// upload-dir: every AMC file of a folder, with a progress bar and a summary.
+// upload-dir: every AMC and BVH file of a folder, with a progress bar and a summary.
 #include <algorithm>
 #include <filesystem>
 #include <map>
@@ -26,9 +26,10 @@ namespace fs = std::filesystem;
 struct ClipFile {
   fs::path path;
   uint64_t bytes = 0;
+  bool bvh = false;
 };
 
-absl::StatusOr<std::vector<ClipFile>> ListAmcFiles(const fs::path& folder) {
+absl::StatusOr<std::vector<ClipFile>> ListClipFiles(const fs::path& folder) {
   std::error_code error;
   fs::directory_iterator it(folder, error);
   if (error) {
@@ -37,8 +38,9 @@ absl::StatusOr<std::vector<ClipFile>> ListAmcFiles(const fs::path& folder) {
   std::vector<ClipFile> files;
   for (const fs::directory_entry& entry : it) {
     if (!entry.is_regular_file(error)) continue;
-    if (absl::AsciiStrToLower(entry.path().extension().string()) != ".amc") continue;
-    files.push_back({entry.path(), entry.file_size(error)});
+    const std::string extension = absl::AsciiStrToLower(entry.path().extension().string());
+    if (extension != ".amc" && extension != ".bvh") continue;
+    files.push_back({entry.path(), entry.file_size(error), extension == ".bvh"});
   }
   std::sort(files.begin(), files.end(),
             [](const ClipFile& a, const ClipFile& b) { return a.path < b.path; });
@@ -78,7 +80,7 @@ int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
     if (!read.ok()) return ReportError(context, "upload-dir", read.status());
     labels = *std::move(read);
   }
-  absl::StatusOr<std::vector<ClipFile>> files = ListAmcFiles(folder);
+  absl::StatusOr<std::vector<ClipFile>> files = ListClipFiles(folder);
   if (!files.ok()) return ReportError(context, "upload-dir", files.status());
   uint64_t total_bytes = 0;
   for (const ClipFile& file : *files) total_bytes += file.bytes;
@@ -101,24 +103,30 @@ int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
     outcome.file = file.path.filename().string();
     const auto label_it = labels.find(outcome.file);
     std::string skeleton_path;
-    if (!flags.asf.empty()) {
+    if (file.bvh) {
+      // The file holds its skeleton.
+    } else if (!flags.asf.empty()) {
       skeleton_path = flags.asf;
     } else if (label_it != labels.end() && !label_it->second.skeleton.empty()) {
       skeleton_path = (folder / label_it->second.skeleton).string();
     } else {
       skeleton_path = (folder / (SubjectOf(file.path) + ".asf")).string();
     }
-    const absl::StatusOr<std::string>& asf = skeleton_text(skeleton_path);
-    if (!asf.ok()) {
+    const absl::StatusOr<std::string>* asf = file.bvh ? nullptr : &skeleton_text(skeleton_path);
+    if (asf != nullptr && !asf->ok()) {
       outcome.status = absl::Status(
-          asf.status().code(), absl::StrCat("no skeleton: ", asf.status().message(),
-                                            " (give --asf, or a SKELETON column in --labels)"));
+          asf->status().code(), absl::StrCat("no skeleton: ", asf->status().message(),
+                                             " (give --asf, or a SKELETON column in --labels)"));
     } else {
       const LabelEntry* entry = label_it != labels.end() ? &label_it->second : nullptr;
       v1::ClipMetadata metadata;
       metadata.set_name(outcome.file);
-      metadata.set_asf_text(*asf);
-      metadata.set_fps(entry && entry->fps ? *entry->fps : flags.fps);
+      if (file.bvh) {
+        metadata.set_format(v1::CLIP_FORMAT_BVH);
+      } else {
+        metadata.set_asf_text(**asf);
+        metadata.set_fps(entry && entry->fps ? *entry->fps : flags.fps);
+      }
       if (entry) outcome.label = entry->label;
       metadata.set_label(outcome.label);
       metadata.set_subject(entry && entry->subject ? *entry->subject : SubjectOf(file.path));
@@ -221,10 +229,11 @@ int RunUploadDir(CommandContext& context, const UploadDirFlags& flags) {
 
 Command UploadDirCommand() {
   return {.name = "upload-dir",
-          .brief = "upload every .amc file of a folder",
+          .brief = "upload every .amc and .bvh file of a folder",
           .usage = "upload-dir DIR [--labels FILE.tsv] [--asf SKELETON.asf] [options]",
           .summary =
-              "Uploads every .amc file in DIR (not its subfolders), in name order. The skeleton of "
+              "Uploads every .amc and .bvh file in DIR (not its subfolders), in name order. A BVH "
+              "file holds its skeleton and frame rate; the skeleton of "
               "NN_TT.amc is --asf if given, else the SKELETON column of --labels, else NN.asf in "
               "DIR; the subject is the SUBJECT column of --labels, else NN. A file that fails is "
               "reported and skipped; the exit code is 1 if any failed. Shows a progress bar on a "

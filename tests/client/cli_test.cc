@@ -342,6 +342,37 @@ TEST_F(CliMutationTest, UploadOfABadClipIsRejectedWithTheServersReason) {
       0);
 }
 
+TEST_F(CliMutationTest, BvhUploadSearchAndListingGoThroughTheBvhFlag) {
+  const CliResult upload = Run({"upload", "--asf", TestDataPath("bvh/01.asf"), "--amc",
+                                TestDataPath("bvh/01_01.amc"), "--json"});
+  ASSERT_EQ(upload.exit_code, 0) << upload.err;
+  const CliResult text = Run({"upload", "--bvh", TestDataPath("bvh/01_01.bvh")});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("name       01_01.bvh\n"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("frames     121 (1.01 s)\n"), std::string::npos) << text.out;
+
+  const Value clip = ParseJson(Run({"get", "2", "--json"}).out);
+  EXPECT_EQ(Member(clip, "format").string_value(), "bvh");
+  EXPECT_EQ(Member(clip, "fps").number_value(), 120);
+  const Value listing = ParseJson(Run({"list", "--json"}).out);
+  ASSERT_EQ(Member(listing, "clips").list_value().values_size(), 2);
+  EXPECT_EQ(Member(Member(listing, "clips").list_value().values(0), "format").string_value(),
+            "amc");
+
+  const CliResult search =
+      Run({"search", "--bvh", TestDataPath("bvh/01_01.bvh"), "-k", "1", "--json"});
+  ASSERT_EQ(search.exit_code, 0) << search.err;
+  const Value result = ParseJson(search.out);
+  ASSERT_GT(Member(result, "hits").list_value().values_size(), 0) << search.out;
+  const Value& hit = Member(result, "hits").list_value().values(0);
+  EXPECT_EQ(Member(hit, "name").string_value(), "01_01.bvh");  // the stored copy, at distance 0
+  EXPECT_EQ(Member(hit, "distance").number_value(), 0);
+
+  // A BVH file holds its skeleton and rate: --asf or --fps with --bvh is a usage error.
+  EXPECT_EQ(Run({"upload", "--bvh", TestDataPath("bvh/01_01.bvh"), "--fps", "60"}).exit_code, 2);
+  EXPECT_EQ(Run({"search", "--bvh", "x.bvh", "--asf", "y.asf"}).exit_code, 2);
+}
+
 TEST(CliLimitTest, UploadOverTheServersLimitIsResourceExhausted) {
   TempDir dir;
   ServerProcess server(dir.path() / "motionq.db", {"--max-upload-bytes", "10000"});

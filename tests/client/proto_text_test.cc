@@ -27,9 +27,10 @@ TEST(ProtoTextTest, ClipJsonHasEveryMemberInOrder) {
   const Json json = ClipJson(clip);
   std::vector<std::string> keys;
   for (const auto& [key, value] : json.items()) keys.push_back(key);
-  EXPECT_EQ(keys, (std::vector<std::string>{"id", "name", "label", "subject", "tags", "fps",
-                                            "frames", "duration_seconds", "windows", "skeleton_id",
-                                            "created_at", "codebook_version", "histogram"}));
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"id", "name", "label", "subject", "tags", "fps", "frames",
+                                      "duration_seconds", "windows", "format", "skeleton_id",
+                                      "created_at", "codebook_version", "histogram"}));
   EXPECT_EQ(json["duration_seconds"], 2.0);
   EXPECT_EQ(json["tags"]["side"], "left");
   EXPECT_TRUE(json["created_at"].is_null());
