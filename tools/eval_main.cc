@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "absl/strings/numbers.h"
@@ -21,6 +22,7 @@
 #include "tools/clip_list.h"
 #include "tools/clip_set.h"
 #include "tools/eval_methods.h"
+#include "tools/search_tuning.h"
 #include "tools/training_flags.h"
 #include "util/command_line.h"
 #include "util/file.h"
@@ -42,6 +44,10 @@ struct EvalFlags {
   double band = search::SearchOptions().band_fraction;
   std::string seeds = "1";
   bool show_errors = false;
+  bool tune = false;
+  std::string bands = "0.05,0.1,0.15,0.2,0.25,0.3";
+  std::string candidate_counts = "8,16,32,64";
+  int folds = 5;
   TrainingFlags training;
 };
 
@@ -65,7 +71,114 @@ void AddEvalFlags(CLI::App& app, EvalFlags* flags) {
           "comma-separated seeds; several report their mean and spread");
   AddSwitch(app, "--show-errors,--show_errors", &flags->show_errors,
             "list every misclassified clip (per seed)");
+  AddSwitch(app, "--tune", &flags->tune,
+            "score every --bands x (exact, --candidate-counts) setting and choose the band and "
+            "candidates by cross-validation over --folds category-stratified folds");
+  AddText(app, "--bands", &flags->bands, "F,F,...", "bands --tune scores");
+  AddText(app, "--candidate-counts", &flags->candidate_counts, "N,N,...",
+          "approximate candidate counts --tune scores");
+  AddInteger(app, "--folds", &flags->folds, 2, 1000, "N", "folds of --tune's cross-validation");
   AddTrainingFlags(app, &flags->training);
+}
+
+// A comma-separated list of numbers for `flag`.
+template <typename Number>
+absl::StatusOr<std::vector<Number>> ParseList(const std::string& flag, const std::string& text) {
+  std::vector<Number> values;
+  for (absl::string_view token : absl::StrSplit(text, ',')) {
+    Number value;
+    bool parsed;
+    if constexpr (std::is_floating_point_v<Number>) {
+      parsed = absl::SimpleAtod(token, &value);
+    } else {
+      parsed = absl::SimpleAtoi(token, &value);
+    }
+    if (!parsed) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(flag, ": '", token, "' is not a number (expected N,N,...)"));
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
+std::string SettingName(const SearchSetting& setting) {
+  return setting.candidates == 0
+             ? absl::StrFormat("exact, band %.3g", setting.band)
+             : absl::StrFormat("top-%d, band %.3g", setting.candidates, setting.band);
+}
+
+nlohmann::ordered_json ReportJson(const ClassificationReport& report) {
+  return {{"average_precision", report.average_precision},
+          {"average_recall", report.average_recall},
+          {"accuracy", report.accuracy}};
+}
+
+// Prints the curve and the nested choices; returns them as JSON.
+nlohmann::ordered_json PrintTuning(const TuningResult& tuning, unsigned long long seed) {
+  std::cout << absl::StrFormat("seed %llu: leave-one-out 1-NN per setting\n", seed);
+  std::cout << absl::StrFormat("  %-22s %9s %9s %9s\n", "setting", "precision", "recall",
+                               "accuracy");
+  nlohmann::ordered_json curve = nlohmann::ordered_json::array();
+  for (const SettingScore& score : tuning.curve) {
+    std::cout << absl::StrFormat("  %-22s %9.4f %9.4f %9.4f\n", SettingName(score.setting),
+                                 score.report.average_precision, score.report.average_recall,
+                                 score.report.accuracy);
+    nlohmann::ordered_json point = ReportJson(score.report);
+    point["band"] = score.setting.band;
+    point["candidates"] = score.setting.candidates;
+    curve.push_back(point);
+  }
+  nlohmann::ordered_json json = {{"seed", seed}, {"curve", curve}};
+  const auto print_choice = [&](const char* mode, const NestedChoice& choice) {
+    if (choice.chosen.empty()) return;
+    std::string chosen;
+    nlohmann::ordered_json per_fold = nlohmann::ordered_json::array();
+    for (const SearchSetting& setting : choice.chosen) {
+      absl::StrAppend(&chosen, chosen.empty() ? "" : "; ", SettingName(setting));
+      per_fold.push_back({{"band", setting.band}, {"candidates", setting.candidates}});
+    }
+    std::cout << absl::StrFormat(
+        "seed %llu: %s, cross-validated: precision %.4f, recall %.4f, accuracy %.4f\n"
+        "  chosen per fold: %s\n",
+        seed, mode, choice.held_out.average_precision, choice.held_out.average_recall,
+        choice.held_out.accuracy, chosen);
+    nlohmann::ordered_json entry = ReportJson(choice.held_out);
+    entry["chosen_per_fold"] = per_fold;
+    json[mode] = entry;
+  };
+  print_choice("exact", tuning.exact);
+  print_choice("approximate", tuning.approximate);
+  return json;
+}
+
+absl::Status Tune(const EvalFlags& flags, const EvalSettings& settings,
+                  const std::vector<unsigned long long>& seeds,
+                  const std::vector<LoadedClip>& clips, const std::vector<int>& truth,
+                  const std::vector<LoadedClip>& train,
+                  const std::vector<std::string>& categories) {
+  if (settings.method != Method::kSgmmem) {
+    return absl::InvalidArgumentError("--tune needs --method sgmmem");
+  }
+  TuningOptions tuning;
+  MOTIONQ_ASSIGN_OR_RETURN(tuning.bands, ParseList<double>("--bands", flags.bands));
+  MOTIONQ_ASSIGN_OR_RETURN(tuning.candidate_counts,
+                           ParseList<int>("--candidate-counts", flags.candidate_counts));
+  tuning.folds = flags.folds;
+  tuning.threads = settings.threads;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (unsigned long long seed : seeds) {
+    MOTIONQ_ASSIGN_OR_RETURN(std::vector<search::IndexedClipInfo> indexed,
+                             IndexWithCodebook(clips, train, settings, seed));
+    tuning.seed = seed;
+    MOTIONQ_ASSIGN_OR_RETURN(TuningResult result,
+                             TuneSearch(indexed, truth, categories, settings.search, tuning));
+    runs.push_back(PrintTuning(result, seed));
+  }
+  if (!flags.json.empty()) {
+    MOTIONQ_RETURN_IF_ERROR(WriteFile(flags.json, runs.dump(2) + "\n"));
+  }
+  return absl::OkStatus();
 }
 
 absl::Status Run(const EvalFlags& flags) {
@@ -81,14 +194,8 @@ absl::Status Run(const EvalFlags& flags) {
   settings.search.candidates = flags.rerank_candidates;
   settings.search.band_fraction = flags.band;
   settings.threads = flags.training.threads;
-  std::vector<unsigned long long> seeds;
-  for (absl::string_view token : absl::StrSplit(flags.seeds, ',')) {
-    unsigned long long seed;
-    if (!absl::SimpleAtoi(token, &seed)) {
-      return absl::InvalidArgumentError(absl::StrCat("--seeds: '", token, "' is not a number"));
-    }
-    seeds.push_back(seed);
-  }
+  MOTIONQ_ASSIGN_OR_RETURN(std::vector<unsigned long long> seeds,
+                           ParseList<unsigned long long>("--seeds", flags.seeds));
 
   MOTIONQ_ASSIGN_OR_RETURN(std::vector<ListedClip> listed, ReadClipList(labels_path, true));
   std::vector<std::string> categories;
@@ -119,6 +226,8 @@ absl::Status Run(const EvalFlags& flags) {
   const std::vector<LoadedClip>& train = separate_train.empty() ? clips : separate_train;
   const double load_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (flags.tune) return Tune(flags, settings, seeds, clips, truth, train, categories);
 
   // Seeds run concurrently (each leave-one-out then runs single-threaded).
   std::vector<absl::StatusOr<std::vector<int>>> predictions(seeds.size());

@@ -23,23 +23,12 @@ constexpr int kClusters = kSymbolCount;
 absl::StatusOr<std::vector<int>> LeaveOneOut(std::vector<search::IndexedClipInfo> clips,
                                              const std::vector<int>& truth,
                                              const search::SearchOptions& options, int threads) {
-  search::ClipIndex index;
-  index.Reset(1, std::move(clips));
-  std::vector<int> predicted(truth.size(), -1);
-  std::vector<absl::Status> failures(truth.size());
-  ParallelFor(truth.size(), threads, [&](size_t i) {
-    const auto query = index.Find(static_cast<std::int64_t>(i));
-    search::SearchOptions one = options;
-    one.k = 1;
-    one.exclude = static_cast<std::int64_t>(i);
-    auto nearest = index.Search({query->histogram, query->features, query->symbols}, one);
-    if (!nearest.ok()) {
-      failures[i] = nearest.status();
-    } else if (!nearest->empty()) {
-      predicted[i] = truth[nearest->front().clip->clip_id];
-    }
-  });
-  for (const absl::Status& failure : failures) MOTIONQ_RETURN_IF_ERROR(failure);
+  MOTIONQ_ASSIGN_OR_RETURN(std::vector<std::int64_t> nearest,
+                           NearestOtherClips(std::move(clips), options, threads));
+  std::vector<int> predicted(nearest.size(), -1);
+  for (size_t i = 0; i < nearest.size(); ++i) {
+    if (nearest[i] >= 0) predicted[i] = truth[nearest[i]];
+  }
   return predicted;
 }
 
@@ -100,10 +89,35 @@ std::vector<int> Assign(const RowMatrixXd& centres, const RowMatrixXd& points) {
   return labels;
 }
 
-absl::StatusOr<std::vector<int>> Sgmmem(const std::vector<LoadedClip>& eval,
-                                        const std::vector<int>& truth,
-                                        const std::vector<LoadedClip>& train,
-                                        const EvalSettings& settings, std::uint64_t seed) {
+}  // namespace
+
+absl::StatusOr<std::vector<std::int64_t>> NearestOtherClips(
+    std::vector<search::IndexedClipInfo> clips, const search::SearchOptions& options, int threads) {
+  std::vector<std::int64_t> ids;
+  for (const search::IndexedClipInfo& clip : clips) ids.push_back(clip.clip_id);
+  search::ClipIndex index;
+  index.Reset(1, std::move(clips));
+  std::vector<std::int64_t> nearest(ids.size(), -1);
+  std::vector<absl::Status> failures(ids.size());
+  ParallelFor(ids.size(), threads, [&](size_t i) {
+    const auto query = index.Find(ids[i]);
+    search::SearchOptions one = options;
+    one.k = 1;
+    one.exclude = ids[i];
+    auto hits = index.Search({query->histogram, query->features, query->symbols}, one);
+    if (!hits.ok()) {
+      failures[i] = hits.status();
+    } else if (!hits->empty()) {
+      nearest[i] = hits->front().clip->clip_id;
+    }
+  });
+  for (const absl::Status& failure : failures) MOTIONQ_RETURN_IF_ERROR(failure);
+  return nearest;
+}
+
+absl::StatusOr<std::vector<search::IndexedClipInfo>> IndexWithCodebook(
+    const std::vector<LoadedClip>& eval, const std::vector<LoadedClip>& train,
+    const EvalSettings& settings, std::uint64_t seed) {
   std::vector<FeatureMatrix> features;
   for (const LoadedClip& clip : train) features.push_back(clip.features);
   TrainingOptions options = settings.training;
@@ -117,6 +131,17 @@ absl::StatusOr<std::vector<int>> Sgmmem(const std::vector<LoadedClip>& eval,
     clips[i].features = search::ToFeaturePoints(codebook.Normalise(eval[i].features));
     clips[i].symbols = std::move(q.symbols);
   }
+  return clips;
+}
+
+namespace {
+
+absl::StatusOr<std::vector<int>> Sgmmem(const std::vector<LoadedClip>& eval,
+                                        const std::vector<int>& truth,
+                                        const std::vector<LoadedClip>& train,
+                                        const EvalSettings& settings, std::uint64_t seed) {
+  MOTIONQ_ASSIGN_OR_RETURN(std::vector<search::IndexedClipInfo> clips,
+                           IndexWithCodebook(eval, train, settings, seed));
   return LeaveOneOut(std::move(clips), truth, settings.search, settings.threads);
 }
 

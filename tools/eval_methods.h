@@ -13,6 +13,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/codebook.h"
+#include "search/indexed_clip.h"
 #include "search/query.h"
 #include "tools/clip_set.h"
 
@@ -40,6 +41,17 @@ absl::StatusOr<std::vector<int>> LeaveOneOutPredictions(const std::vector<Loaded
                                                         const std::vector<int>& train_truth,
                                                         const EvalSettings& settings,
                                                         std::uint64_t seed);
+
+// Fits the sGMMEM codebook on `train` (seed replaced by `seed`) and indexes `eval` under it:
+// clip i of `eval` gets id i.
+absl::StatusOr<std::vector<search::IndexedClipInfo>> IndexWithCodebook(
+    const std::vector<LoadedClip>& eval, const std::vector<LoadedClip>& train,
+    const EvalSettings& settings, std::uint64_t seed);
+
+// nearest[i] = id of the nearest clip to clips[i] among the others under `options`
+// (k and exclude are set per query), -1 when none passes the filter.
+absl::StatusOr<std::vector<std::int64_t>> NearestOtherClips(
+    std::vector<search::IndexedClipInfo> clips, const search::SearchOptions& options, int threads);
 
 }  // namespace motionq::tools
 
