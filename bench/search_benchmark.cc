@@ -39,6 +39,7 @@
 #include "search/clip_index.h"
 #include "tools/clip_list.h"
 #include "tools/clip_set.h"
+#include "tools/distractor_check.h"
 #include "tools/motion_corpus.h"
 #include "util/command_line.h"
 
@@ -92,13 +93,9 @@ double ThreadCpuMilliseconds() {
 
 search::IndexedClipInfo Indexed(std::int64_t id, std::string name, const FeatureMatrix& raw,
                                 const Codebook& codebook) {
-  QuantizedClip quantized = QuantizeFeatures(codebook, raw);
-  search::IndexedClipInfo clip;
+  search::IndexedClipInfo clip = search::IndexUnderCodebook(codebook, raw);
   clip.clip_id = id;
   clip.name = std::move(name);
-  clip.histogram = quantized.histogram;
-  clip.features = search::ToFeaturePoints(codebook.Normalise(raw));
-  clip.symbols = std::move(quantized.symbols);
   return clip;
 }
 
@@ -260,60 +257,38 @@ void RunSize(int size, const Flags& flags, const std::vector<FeatureMatrix>& sou
 // 20 real clips once, the rest of the database altered copies of the other clips; a 60 fps,
 // 0.5 degree-noise re-recording of each of the 20 must find its original first.
 void RunDistractors(const Flags& flags, const std::vector<tools::LoadedClip>& loaded,
-                    const std::map<std::string, Skeleton>& skeletons, const FeatureConfig& features,
-                    const Codebook& codebook) {
+                    const std::map<std::string, Skeleton>& skeletons, const Codebook& codebook) {
   constexpr int kOriginals = 20;
   if (loaded.size() <= kOriginals) return;
   std::mt19937_64 random(flags.seed + 11);
   std::vector<std::size_t> order(loaded.size());
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), random);
+  std::vector<tools::RealClip> originals;
+  for (int i = 0; i < kOriginals; ++i) {
+    const tools::LoadedClip& clip = loaded[order[i]];
+    originals.push_back(
+        {clip.listing.clip, &clip.motion, &skeletons.at(clip.listing.skeleton), clip.features});
+  }
   std::vector<FeatureMatrix> others;
   for (std::size_t i = kOriginals; i < order.size(); ++i) {
     others.push_back(loaded[order[i]].features);
   }
-  std::vector<search::IndexedClipInfo> queries;
-  for (int i = 0; i < kOriginals; ++i) {
-    const tools::LoadedClip& clip = loaded[order[i]];
-    const Skeleton& skeleton = skeletons.at(clip.listing.skeleton);
-    const Motion altered = tools::AlteredRecording(clip.motion, skeleton, 2, 0.5, random);
-    auto extracted = ExtractFeatures(altered, skeleton, features);
-    if (!extracted.ok()) {
-      std::printf("distractors: %s\n", extracted.status().ToString().c_str());
-      return;
-    }
-    queries.push_back(Indexed(0, "re-recording", *extracted, codebook));
-  }
   for (int size : flags.distractor_sizes) {
-    tools::MotionCorpus corpus(others, flags.seed + size);
-    std::vector<search::IndexedClipInfo> clips;
-    for (int i = 0; i < kOriginals; ++i) {
-      clips.push_back(
-          Indexed(i + 1, loaded[order[i]].listing.clip, loaded[order[i]].features, codebook));
-    }
-    for (int i = kOriginals; i < size; ++i) {
-      tools::CorpusClip made = corpus.Next();
-      clips.push_back(Indexed(i + 1, made.name, made.features, codebook));
-    }
-    search::ClipIndex index;
-    index.Reset(1, std::move(clips));
-    int found = 0;
-    std::vector<double> latency;
-    for (int i = 0; i < kOriginals; ++i) {
-      search::SearchOptions options;
-      options.k = 1;
-      options.band_fraction = flags.band;
-      options.threads = flags.threads;
-      const auto& query = queries[i];
-      const auto start = Clock::now();
-      auto hits = index.Search({query.histogram, query.features, query.symbols}, options);
-      latency.push_back(Milliseconds(Clock::now() - start));
-      found += hits.ok() && !hits->empty() && hits->front().clip->clip_id == i + 1;
+    tools::DistractorOptions options;
+    options.database_size = size;
+    options.search.band_fraction = flags.band;
+    options.search.threads = flags.threads;
+    options.seed = flags.seed + size;
+    auto outcome = tools::RunDistractorCheck(originals, others, codebook, options);
+    if (!outcome.ok()) {
+      std::printf("distractors: %s\n", outcome.status().ToString().c_str());
+      return;
     }
     std::printf(
         "distractors, %d clips: %d of %d re-recordings find their original first (exact, "
         "p50 %.2f ms)\n",
-        size, found, kOriginals, Percentile(latency, 0.5));
+        size, outcome->found, outcome->queries, Percentile(outcome->milliseconds, 0.5));
   }
 }
 
@@ -352,7 +327,7 @@ int Run(const Flags& flags) {
   PrintLengths("source clips", lengths);
   for (int size : flags.clips) RunSize(size, flags, sources, *codebook);
   std::printf("\n");
-  RunDistractors(flags, *loaded, skeletons, codebook->features(), *codebook);
+  RunDistractors(flags, *loaded, skeletons, *codebook);
   return 0;
 }
 

@@ -1,6 +1,9 @@
 #include "search/indexed_clip.h"
 
 #include <algorithm>
+#include <utility>
+
+#include "core/quantization.h"
 
 namespace motionq::search {
 
@@ -19,6 +22,15 @@ bool IndexFilter::Matches(const IndexedClipInfo& clip) const {
     if (std::find(clip.tags.begin(), clip.tags.end(), wanted) == clip.tags.end()) return false;
   }
   return true;
+}
+
+IndexedClipInfo IndexUnderCodebook(const Codebook& codebook, const FeatureMatrix& raw_features) {
+  QuantizedClip quantized = QuantizeFeatures(codebook, raw_features);
+  IndexedClipInfo clip;
+  clip.histogram = quantized.histogram;
+  clip.features = ToFeaturePoints(codebook.Normalise(raw_features));
+  clip.symbols = std::move(quantized.symbols);
+  return clip;
 }
 
 }  // namespace motionq::search

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/codebook.h"
 #include "core/dtw.h"
 #include "core/symbol.h"
 
@@ -33,6 +34,10 @@ struct IndexedClipInfo {
 
 // Converts normalised double-precision features to the index's form.
 std::vector<FeaturePoint> ToFeaturePoints(const FeatureMatrix& features);
+
+// A clip's histogram, normalised features and symbols under `codebook`, from its raw window
+// features; the id, name and the rest are the caller's to fill.
+IndexedClipInfo IndexUnderCodebook(const Codebook& codebook, const FeatureMatrix& raw_features);
 
 // Exact-match restriction of a search; an unset field matches everything.
 struct IndexFilter {

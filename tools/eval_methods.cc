@@ -125,11 +125,8 @@ absl::StatusOr<std::vector<search::IndexedClipInfo>> IndexWithCodebook(
   MOTIONQ_ASSIGN_OR_RETURN(Codebook codebook, Codebook::Train(features, options));
   std::vector<search::IndexedClipInfo> clips(eval.size());
   for (size_t i = 0; i < eval.size(); ++i) {
-    QuantizedClip q = QuantizeFeatures(codebook, eval[i].features);
+    clips[i] = search::IndexUnderCodebook(codebook, eval[i].features);
     clips[i].clip_id = static_cast<std::int64_t>(i);
-    clips[i].histogram = q.histogram;
-    clips[i].features = search::ToFeaturePoints(codebook.Normalise(eval[i].features));
-    clips[i].symbols = std::move(q.symbols);
   }
   return clips;
 }
