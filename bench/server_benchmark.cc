@@ -6,15 +6,18 @@
 //
 // Set-up (untimed): a MotionqServer in this process over a fresh database in --db-dir (tmpfs
 // by default, so the 100,000 one-transaction-each PutClip calls of the set-up do not wait on
-// fsync), filled through storage::MotionStore with synthetic clips (random per-window features
-// and quantizations under the real default codebook), then the server's index is reloaded.
+// fsync), filled through storage::MotionStore with clips made from the real clips of --cmu-dir
+// (tools/motion_corpus.h: whole clips, sub-ranges and concatenations, time-warped and noisy, so
+// lengths and feature structure follow real data), quantized under the default codebook, then
+// the server's index is reloaded as a server start does.
 //
 // Measured:
-//   engine      MotionEngine::SearchById called in-process (no gRPC): p50 / p99, both modes.
+//   engine      MotionEngine::SearchById called in-process (no gRPC): p50 / p99, every mode.
 //   latency     one client thread, sequential calls: p50 / p99 of echo, SearchById with
-//               histogram ranking only (RERANK_NONE) and SearchById with the default DTW
-//               re-ranking of the histogram candidates; random query ids. Measured in blocks
-//               of calls, the kinds taking turns (one block per kind per round).
+//               histogram ranking only (RERANK_NONE), approximate (16 histogram candidates
+//               ranked by DTW) and exact DTW (the default, over --latency-calls / 50 calls);
+//               random query ids. Measured in blocks of calls, the kinds taking turns (one
+//               block per kind per round).
 //   throughput  4 and 8 client threads, calls per second of the same three, in rounds of about
 //               a second (--seconds rounds, kinds taking turns); the median round. Beside it the
 //               process CPU time per call at 8 threads (server and clients together): steadier
@@ -70,6 +73,9 @@
 #include "server/process_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
+#include "tools/clip_list.h"
+#include "tools/clip_set.h"
+#include "tools/motion_corpus.h"
 #include "util/command_line.h"
 #include "util/file.h"
 
@@ -84,6 +90,8 @@ struct Flags {
   int latency_calls = 5000;
   std::string db_dir = "/dev/shm";
   bool retain_raw = true;
+  std::string cmu_dir = std::string(MOTIONQ_SHARED_DATA_DIR) + "/cmu";
+  std::string fallback_skeleton = "07.asf";
 };
 
 // The benchmark's flags; exits 2 on a bad one (after saying why) and 0 after --help.
@@ -101,6 +109,10 @@ Flags ParseFlags(int argc, char** argv) {
              "sequential calls per kind for the latency figures");
   AddText(line.app(), "--db-dir", &flags.db_dir, "DIR", "where the database is made");
   AddOnOff(line.app(), "--retain-raw", &flags.retain_raw, "keep uploaded AMC bytes");
+  AddText(line.app(), "--cmu-dir", &flags.cmu_dir, "DIR",
+          "folder of ASF/AMC clips the stored clips are made from (tests/data when absent)");
+  AddText(line.app(), "--fallback-skeleton", &flags.fallback_skeleton, "FILE.asf",
+          "skeleton for clips whose subject has none in --cmu-dir");
   if (std::optional<int> exit_status = line.ParseMain(argc, argv)) std::exit(*exit_status);
   return flags;
 }
@@ -122,33 +134,46 @@ void Check(const absl::Status& status, const char* what) {
   }
 }
 
-// Random clips of 10..40 windows whose features the codebook quantizes, as uploads would be.
-void Populate(engine::MotionEngine& engine, int clips, const std::string& asf) {
+// Raw window features of the real clips in `folder`; exits 1 (after saying why) on failure.
+std::vector<FeatureMatrix> SourceFeaturesOrExit(const std::string& folder,
+                                                const std::string& fallback_skeleton,
+                                                const FeatureConfig& features) {
+  auto listed = tools::ListAmcFolder(folder, fallback_skeleton);
+  Check(listed.status(), "ListAmcFolder");
+  tools::LoadOptions load;
+  load.features = features;
+  auto loaded = tools::LoadClips(folder, *listed, load);
+  Check(loaded.status(), "LoadClips");
+  std::vector<FeatureMatrix> sources;
+  for (tools::LoadedClip& clip : *loaded) sources.push_back(std::move(clip.features));
+  std::printf("stored clips made from %zu real clips in %s\n", sources.size(), folder.c_str());
+  return sources;
+}
+
+// Clips made from real ones (tools/motion_corpus.h), quantized by the codebook as uploads are.
+void Populate(engine::MotionEngine& engine, int clips, const std::string& asf,
+              std::vector<FeatureMatrix> sources) {
   auto skeleton = ParseAsf(asf);
   Check(skeleton.status(), "ParseAsf");
   auto skeleton_id = engine.store().PutSkeleton({"bench", asf, engine::ChannelLayoutOf(*skeleton)});
   Check(skeleton_id.status(), "PutSkeleton");
   const auto codebook = engine.codebook();
   const FeatureConfig& config = codebook->codebook.features();
-  std::mt19937 random(11);
-  std::uniform_int_distribution<int> windows(10, 40);
-  std::lognormal_distribution<double> value(0.0, 1.0);
+  tools::MotionCorpus corpus(std::move(sources), 11);
   const char* labels[] = {"walk", "run", "jump", "dance", "climb", "balance", "salsa", "kick"};
   const auto start = Clock::now();
   for (int i = 0; i < clips; ++i) {
-    FeatureMatrix features(windows(random), 3);
-    for (Eigen::Index r = 0; r < features.rows(); ++r) {
-      for (int c = 0; c < 3; ++c) features(r, c) = value(random);
-    }
+    tools::CorpusClip made = corpus.Next();
+    FeatureMatrix features = std::move(made.features);
     QuantizedClip quantized = QuantizeFeatures(codebook->codebook, features);
     storage::NewClip clip;
-    clip.metadata.name = "synthetic_" + std::to_string(i);
+    clip.metadata.name = made.name;
     clip.metadata.label = labels[i % 8];
     clip.metadata.subject = std::to_string(i % 144);
     clip.metadata.fps = 120;
     clip.metadata.frame_count = static_cast<std::int64_t>(features.rows()) * 15 + 45;
     clip.metadata.skeleton_id = skeleton_id->id;
-    auto amc = engine.store().EncodeAmc("synthetic clip " + std::to_string(i));
+    auto amc = engine.store().EncodeAmc("stand-in AMC bytes of clip " + std::to_string(i));
     Check(amc.status(), "EncodeAmc");
     clip.amc = *std::move(amc);
     clip.features = std::move(features);
@@ -161,7 +186,7 @@ void Populate(engine::MotionEngine& engine, int clips, const std::string& asf) {
   const auto stored = Clock::now();
   // What a server start on this database does: histograms, metadata and normalised features.
   Check(engine.ReloadIndex(), "ReloadIndex");
-  std::printf("set-up: %d synthetic clips stored in %.1f s; index loaded in %.0f ms\n", clips,
+  std::printf("set-up: %d clips stored in %.1f s; index loaded in %.0f ms\n", clips,
               std::chrono::duration<double>(stored - start).count(),
               std::chrono::duration<double, std::milli>(Clock::now() - stored).count());
 }
@@ -177,13 +202,15 @@ Call EchoCall(grpc::health::v1::Health::Stub& health) {
   };
 }
 
-// SearchById of a random stored clip (ids 1..clip_count), top 10.
-Call SearchCall(v1::QueryService::Stub& query, std::int64_t clip_count, v1::Rerank rerank) {
-  return [&query, clip_count, rerank](std::mt19937& random) {
+// SearchById of a random stored clip (ids 1..clip_count), top 10; `candidates` 0 is exact.
+Call SearchCall(v1::QueryService::Stub& query, std::int64_t clip_count, v1::Rerank rerank,
+                int candidates = 0) {
+  return [&query, clip_count, rerank, candidates](std::mt19937& random) {
     grpc::ClientContext context;
     v1::SearchByIdRequest request;
     request.set_clip_id(std::uniform_int_distribution<std::int64_t>(1, clip_count)(random));
     request.mutable_options()->set_rerank(rerank);
+    request.mutable_options()->set_rerank_candidates(candidates);
     v1::SearchResponse response;
     return query.SearchById(&context, request, &response).ok() && response.hits_size() == 10;
   };
@@ -548,7 +575,10 @@ int Run(const Flags& flags) {
   auto server = MotionqServer::Start(options);
   Check(server.status(), "Start");
   const std::string asf = ReadFileOrExit(data + "/07.asf");
-  Populate((*server)->engine(), flags.clips, asf);
+  const std::string cmu_dir = std::filesystem::is_directory(flags.cmu_dir) ? flags.cmu_dir : data;
+  Populate((*server)->engine(), flags.clips, asf,
+           SourceFeaturesOrExit(cmu_dir, flags.fallback_skeleton,
+                                (*server)->engine().codebook()->codebook.features()));
 
   auto channel = grpc::CreateChannel((*server)->address(), grpc::InsecureChannelCredentials());
   auto health = grpc::health::v1::Health::NewStub(channel);
@@ -557,18 +587,25 @@ int Run(const Flags& flags) {
   const std::int64_t clip_count = static_cast<std::int64_t>((*server)->engine().index().size());
 
   const Call echo = EchoCall(*health);
-  const auto search = [&](v1::Rerank rerank) { return SearchCall(*query, clip_count, rerank); };
+  const auto search = [&](v1::Rerank rerank, int candidates = 0) {
+    return SearchCall(*query, clip_count, rerank, candidates);
+  };
   const std::vector<std::pair<std::string, Call>> calls = {
       {"echo (health Check)", echo},
       {"SearchById, histogram only (RERANK_NONE)", search(v1::RERANK_NONE)},
-      {"SearchById, default (DTW re-rank of 16 candidates)", search(v1::RERANK_UNSPECIFIED)},
+      {"SearchById, approximate (16 candidates by DTW)",
+       search(v1::RERANK_UNSPECIFIED, search::kDefaultApproximateCandidates)},
+      {"SearchById, exact DTW (default)", search(v1::RERANK_UNSPECIFIED)},
   };
+  // Exact searches cost milliseconds: their latency is taken over fewer calls.
+  const int exact_calls = std::max(20, flags.latency_calls / 50);
 
   // The same searches straight on the engine: what the server adds to gRPC's own cost.
-  const auto engine_search = [&](search::Rerank rerank) -> Call {
-    return [&, rerank](std::mt19937& random) {
+  const auto engine_search = [&](search::Rerank rerank, int candidates) -> Call {
+    return [&, rerank, candidates](std::mt19937& random) {
       engine::SearchParams params;
       params.options.rerank = rerank;
+      params.options.candidates = candidates;
       auto result = (*server)->engine().SearchById(
           std::uniform_int_distribution<std::int64_t>(1, clip_count)(random), params);
       return result.ok() && result->hits.size() == 10;
@@ -578,19 +615,25 @@ int Run(const Flags& flags) {
   std::printf("%-52s %9s %9s\n", "in-process MotionEngine::SearchById (no gRPC)", "p50 us",
               "p99 us");
   const int rounds = std::max(1, static_cast<int>(flags.seconds + 0.5));
-  const std::vector<Latency> in_process =
-      MeasureLatencies({engine_search(search::Rerank::kNone),
-                        engine_search(search::Rerank::kDtwFeatures)},
-                       flags.latency_calls, rounds);
-  std::printf("  %-50s %9.0f %9.0f\n", "histogram only", in_process[0].p50_us,
-              in_process[0].p99_us);
-  std::printf("  %-50s %9.0f %9.0f\n", "default (DTW re-rank)", in_process[1].p50_us,
-              in_process[1].p99_us);
+  std::vector<Latency> in_process = MeasureLatencies(
+      {engine_search(search::Rerank::kNone, 0),
+       engine_search(search::Rerank::kDtwFeatures, search::kDefaultApproximateCandidates)},
+      flags.latency_calls, rounds);
+  in_process.push_back(
+      MeasureLatencies({engine_search(search::Rerank::kDtwFeatures, 0)}, exact_calls, rounds)[0]);
+  const char* in_process_names[] = {"histogram only", "approximate (16 candidates)",
+                                    "exact DTW (default)"};
+  for (std::size_t kind = 0; kind < in_process.size(); ++kind) {
+    std::printf("  %-50s %9.0f %9.0f\n", in_process_names[kind], in_process[kind].p50_us,
+                in_process[kind].p99_us);
+  }
 
   // Throughput: kinds take turns in rounds of about a second; the median round is reported.
   std::vector<Call> kinds;
   for (const auto& [name, call] : calls) kinds.push_back(call);
-  const std::vector<Latency> latencies = MeasureLatencies(kinds, flags.latency_calls, rounds);
+  std::vector<Latency> latencies = MeasureLatencies(
+      std::vector<Call>(kinds.begin(), kinds.end() - 1), flags.latency_calls, rounds);
+  latencies.push_back(MeasureLatencies({kinds.back()}, exact_calls, rounds)[0]);
   std::vector<std::vector<double>> four(calls.size()), eight(calls.size()), cpu(calls.size());
   for (int round = 0; round < rounds; ++round) {
     for (std::size_t kind = 0; kind < calls.size(); ++kind) {

@@ -20,9 +20,9 @@ motionq_library(search
 # The summary kernel's square roots vectorise only without errno (its arguments are never
 # negative). The batched DTW must round exactly as core/dtw.cc does (built the same way): no FMA
 # contraction.
+# Both kernels pass vectors between always-inlined helpers, which GCC notes (-Wpsabi) though no
+# such call remains.
 set_source_files_properties(internal/segment_summaries.cc PROPERTIES COMPILE_OPTIONS
-  "-fno-math-errno")
-# batch_dtw.cc's kernels pass vectors between always-inlined helpers, which GCC notes (-Wpsabi)
-# though no such call remains.
+  "-fno-math-errno;-Wno-psabi")
 set_source_files_properties(internal/batch_dtw.cc PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 
@@ -78,7 +79,27 @@ int SliceTerms(const int* slice_rows, int n, int min_length, double band_fractio
   return count;
 }
 
-// Boxes of a block at every sparse-table level: table[k][s] unites segments s..s+2^k-1.
+// Lane-wise minimum and maximum of two rows of a block, as whole vectors (inlined into the
+// clones of their caller, so each clone uses its own vector width).
+using LaneVector = float __attribute__((vector_size(kLanes * sizeof(float))));
+[[gnu::always_inline]] inline LaneVector LoadLanes(const float* row) {
+  LaneVector v;
+  std::memcpy(&v, row, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void LaneMin(const float* a, const float* b, float* out) {
+  const LaneVector x = LoadLanes(a), y = LoadLanes(b);
+  const LaneVector m = y < x ? y : x;
+  std::memcpy(out, &m, sizeof m);
+}
+[[gnu::always_inline]] inline void LaneMax(const float* a, const float* b, float* out) {
+  const LaneVector x = LoadLanes(a), y = LoadLanes(b);
+  const LaneVector m = x < y ? y : x;
+  std::memcpy(out, &m, sizeof m);
+}
+
+// Boxes of a block at the sparse-table levels above 0: table[k][s] unites segments
+// s..s+2^k-1.
 struct BlockTable {
   float lo[kLevels][kSegments][3][kLanes];
   float hi[kLevels][kSegments][3][kLanes];
@@ -89,6 +110,7 @@ struct BlockTable {
 struct QueryTerms {
   SliceTerm terms[kSlices];
   int term_count = 0;
+  int max_level = 0;  // of the terms
   const float (*slice_lo)[3] = nullptr;
   const float (*slice_hi)[3] = nullptr;
   const int* slice_of_term = nullptr;
@@ -119,24 +141,19 @@ struct QueryTerms {
   const float(*slice_lo)[3] = query.slice_lo;
   const float(*slice_hi)[3] = query.slice_hi;
   const int* slice_of_term = query.slice_of_term;
-  for (int s = 0; s < kSegments; ++s) {
-    for (int d = 0; d < 3; ++d) {
-      for (int l = 0; l < kLanes; ++l) {
-        table.lo[0][s][d][l] = lo[s][d][l];
-        table.hi[0][s][d][l] = hi[s][d][l];
-      }
-    }
-  }
-  for (int k = 1; k < kLevels; ++k) {
+  // Level 0 is the block itself; higher levels only as far as the terms reach.
+  const auto lo_at = [&](int level, int segment, int d) {
+    return level == 0 ? lo[segment][d] : table.lo[level][segment][d];
+  };
+  const auto hi_at = [&](int level, int segment, int d) {
+    return level == 0 ? hi[segment][d] : table.hi[level][segment][d];
+  };
+  for (int k = 1; k <= query.max_level; ++k) {
     const int half = 1 << (k - 1);
     for (int s = 0; s + (1 << k) <= kSegments; ++s) {
       for (int d = 0; d < 3; ++d) {
-        for (int l = 0; l < kLanes; ++l) {
-          table.lo[k][s][d][l] =
-              std::min(table.lo[k - 1][s][d][l], table.lo[k - 1][s + half][d][l]);
-          table.hi[k][s][d][l] =
-              std::max(table.hi[k - 1][s][d][l], table.hi[k - 1][s + half][d][l]);
-        }
+        LaneMin(lo_at(k - 1, s, d), lo_at(k - 1, s + half, d), table.lo[k][s][d]);
+        LaneMax(hi_at(k - 1, s, d), hi_at(k - 1, s + half, d), table.hi[k][s][d]);
       }
     }
   }
@@ -146,10 +163,10 @@ struct QueryTerms {
     const int r = slice_of_term[t];
     float squared[kLanes] = {};
     for (int d = 0; d < 3; ++d) {
-      const float* lo_a = table.lo[term.level][term.first][d];
-      const float* lo_b = table.lo[term.level][term.second][d];
-      const float* hi_a = table.hi[term.level][term.first][d];
-      const float* hi_b = table.hi[term.level][term.second][d];
+      const float* lo_a = lo_at(term.level, term.first, d);
+      const float* lo_b = lo_at(term.level, term.second, d);
+      const float* hi_a = hi_at(term.level, term.first, d);
+      const float* hi_b = hi_at(term.level, term.second, d);
       const float qlo = slice_lo[r][d], qhi = slice_hi[r][d];
       for (int l = 0; l < kLanes; ++l) {
         const float union_lo = std::min(lo_a[l], lo_b[l]);
@@ -293,6 +310,9 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
     if (group.ids.empty()) continue;
     QueryTerms terms;
     terms.term_count = SliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms.terms);
+    for (int t = 0; t < terms.term_count; ++t) {
+      terms.max_level = std::max(terms.max_level, terms.terms[t].level);
+    }
     terms.slice_lo = slice_lo;
     terms.slice_hi = slice_hi;
     terms.slice_of_term = slice_of_term;
