@@ -74,6 +74,7 @@ struct SearchFlags {
   std::string metric = "chi-square";
   std::string rerank = "dtw-features";
   int rerank_candidates = 0;
+  double band = 0;  // 0: the server's
   FilterFlags filter;
   bool include_self = false;
   std::string svg;
@@ -96,6 +97,7 @@ int RunSearch(CommandContext& context, const SearchFlags& flags) {
   options.set_metric(ParseMetric(flags.metric).value_or(v1::METRIC_UNSPECIFIED));
   options.set_rerank(ParseRerank(flags.rerank).value_or(v1::RERANK_UNSPECIFIED));
   options.set_rerank_candidates(static_cast<uint32_t>(flags.rerank_candidates));
+  options.set_band(flags.band);
   *options.mutable_filter() = *filter;
   options.set_include_self(flags.include_self);
   const int64_t id = flags.id;
@@ -184,10 +186,14 @@ Command SearchCommand() {
             AddInteger(app, "-k,--top-k", &flags->top_k, 1, 1000, "N", "number of hits");
             AddChoice(app, "--metric", &flags->metric, kMetricNames, "NAME", "histogram distance");
             AddChoice(app, "--rerank", &flags->rerank, kRerankNames, "NAME",
-                      "re-ranking of the histogram candidates");
+                      "what ranks the hits: DTW over features or symbols, or none (histogram)");
             AddInteger(app, "--rerank-candidates,--candidates", &flags->rerank_candidates, 0,
-                       100000, "N", "histogram candidates to re-rank")
-                ->default_str("the server's");
+                       100000, "N",
+                       "0: exact DTW over every clip; N: approximate, the N nearest by "
+                       "histogram ranked by DTW (faster)");
+            AddNumber(app, "--band", &flags->band, 0, 1, "FRACTION",
+                      "DTW Sakoe-Chiba band as a fraction of normalised time")
+                ->default_str("the server's, 0.2");
             AddFilterFlags(app, &flags->filter, "only hits");
             AddSwitch(app, "--include-self", &flags->include_self,
                       "with --id: let the query clip itself be a hit");
