@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/kinematics.h"
 #include "util/status.h"
 
 namespace motionq {
@@ -45,6 +46,49 @@ void AppendJoint(const BvhSkeleton& skeleton, int index, int depth, std::string*
   }
   for (int child : joint.children) AppendJoint(skeleton, child, depth + 1, out);
   absl::StrAppend(out, indent, "}\n");
+}
+
+// The rig's joints depth-first, children in rig order: the order a BVH file lists them in.
+std::vector<int> DepthFirstOrder(const Rig& rig) {
+  std::vector<std::vector<int>> children(rig.joints.size());
+  for (int j = 1; j < rig.joint_count(); ++j) {
+    children[static_cast<std::size_t>(rig.joints[j].parent)].push_back(j);
+  }
+  std::vector<int> order;
+  std::vector<int> pending = {0};
+  while (!pending.empty()) {
+    const int joint = pending.back();
+    pending.pop_back();
+    order.push_back(joint);
+    const std::vector<int>& next = children[static_cast<std::size_t>(joint)];
+    pending.insert(pending.end(), next.rbegin(), next.rend());
+  }
+  return order;
+}
+
+// `angle` plus the whole turns that bring it nearest `reference`.
+double NearestTurn(double angle, double reference) {
+  return angle + 2 * std::numbers::pi * std::round((reference - angle) / (2 * std::numbers::pi));
+}
+
+// Z, Y, X angles (radians) with R = Rz(z) * Ry(y) * Rx(x), the solution nearest `previous`.
+Eigen::Vector3d ZyxAngles(const Eigen::Quaterniond& rotation, const Eigen::Vector3d* previous) {
+  const Eigen::Matrix3d m = rotation.toRotationMatrix();
+  const double y = std::asin(std::clamp(-m(2, 0), -1.0, 1.0));
+  Eigen::Vector3d first;
+  if (std::abs(m(2, 0)) < 1 - 1e-12) {
+    first = {std::atan2(m(1, 0), m(0, 0)), y, std::atan2(m(2, 1), m(2, 2))};
+  } else {
+    // Gimbal lock: only z - x (y = 90) or z + x (y = -90) is determined; keep x at 0.
+    first = {std::atan2(-m(0, 1), m(1, 1)), y, 0};
+  }
+  if (previous == nullptr) return first;
+  Eigen::Vector3d second(first[0] + std::numbers::pi, std::numbers::pi - first[1],
+                         first[2] + std::numbers::pi);
+  for (Eigen::Vector3d* solution : {&first, &second}) {
+    for (int i = 0; i < 3; ++i) (*solution)[i] = NearestTurn((*solution)[i], (*previous)[i]);
+  }
+  return (first - *previous).squaredNorm() <= (second - *previous).squaredNorm() ? first : second;
 }
 
 }  // namespace
@@ -87,6 +131,65 @@ absl::StatusOr<std::string> WriteBvh(const BvhSkeleton& skeleton, const Motion& 
     out.push_back('\n');
   }
   return out;
+}
+
+absl::StatusOr<BvhClip> BvhOfAcclaim(const Skeleton& skeleton, const Motion& motion) {
+  MOTIONQ_ASSIGN_OR_RETURN(const Rig rig, RigOf(skeleton));
+  MOTIONQ_ASSIGN_OR_RETURN(const RigMotion pose, PoseOf(skeleton, rig, motion));
+  const std::vector<int> order = DepthFirstOrder(rig);
+  std::vector<int> bvh_index(rig.joints.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    bvh_index[static_cast<std::size_t>(order[i])] = static_cast<int>(i);
+  }
+
+  BvhClip clip;
+  BvhSkeleton& bvh = clip.skeleton;
+  bvh.channel_offset.push_back(0);
+  for (const int r : order) {
+    const RigJoint& source = rig.joints[static_cast<std::size_t>(r)];
+    BvhJoint& joint = bvh.joints.emplace_back();
+    joint.parent = source.parent < 0 ? -1 : bvh_index[static_cast<std::size_t>(source.parent)];
+    joint.end_site = source.end;
+    joint.name =
+        source.end ? absl::StrCat(rig.joints[source.parent].name, " End Site") : source.name;
+    joint.offset = {source.offset.x(), source.offset.y(), source.offset.z()};
+    if (joint.parent < 0) {
+      joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
+    }
+    if (!source.end) {
+      joint.channels.insert(joint.channels.end(), {BvhChannel::kZrotation, BvhChannel::kYrotation,
+                                                   BvhChannel::kXrotation});
+    }
+    if (joint.parent >= 0) {
+      bvh.joints[static_cast<std::size_t>(joint.parent)].children.push_back(
+          static_cast<int>(bvh.joints.size()) - 1);
+    }
+    bvh.channel_offset.push_back(bvh.channel_offset.back() +
+                                 static_cast<int>(joint.channels.size()));
+  }
+
+  Motion& out = clip.motion;
+  out.fps = motion.fps;
+  out.angle_unit = AngleUnit::kDegrees;
+  out.channel_count = bvh.channel_count();
+  out.values.resize(static_cast<std::size_t>(pose.frame_count) * out.channel_count);
+  clip.declared_frames = pose.frame_count;
+  std::vector<Eigen::Vector3d> previous(order.size());
+  for (int f = 0; f < pose.frame_count; ++f) {
+    double* row = out.values.data() + static_cast<std::size_t>(f) * out.channel_count;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const BvhJoint& joint = bvh.joints[i];
+      if (joint.end_site) continue;
+      double* values = row + bvh.channel_offset[i];
+      if (joint.parent < 0) {
+        const Eigen::Vector3d& position = pose.translation(f, order[i]);
+        for (int k = 0; k < 3; ++k) *values++ = position[k];
+      }
+      previous[i] = ZyxAngles(pose.rotation(f, order[i]), f == 0 ? nullptr : &previous[i]);
+      for (int k = 0; k < 3; ++k) values[k] = previous[i][k] * kDegreesPerRadian;
+    }
+  }
+  return clip;
 }
 
 }  // namespace motionq

@@ -17,50 +17,55 @@ namespace {
 
 constexpr double kRadiansPerDegree = std::numbers::pi / 180;
 
-// cgspeed's joint names for CMU's bones, with the bone's axes (the same in every CMU ASF) and
+// cgspeed's joint names for CMU's bones and the ASF's segment names (which motionq's own BVH
+// conversion keeps, core/bvh_writer.h), with the bone's axes (the same in every CMU ASF) and
 // rotation dofs.
 struct CmuBone {
   const char* bvh_name;
+  const char* asf_name;
   double axis[3];  // degrees, XYZ order
   bool rx, ry, rz;
 };
 constexpr CmuBone kCmuBones[] = {
-    {"Hips", {0, 0, 0}, true, true, true},
-    {"LHipJoint", {0, 0, 0}, false, false, false},
-    {"LeftUpLeg", {0, 0, 20}, true, true, true},
-    {"LeftLeg", {0, 0, 20}, true, false, false},
-    {"LeftFoot", {-90, 0, 20}, true, false, true},
-    {"LeftToeBase", {-90, 0, 20}, true, false, false},
-    {"RHipJoint", {0, 0, 0}, false, false, false},
-    {"RightUpLeg", {0, 0, -20}, true, true, true},
-    {"RightLeg", {0, 0, -20}, true, false, false},
-    {"RightFoot", {-90, 0, -20}, true, false, true},
-    {"RightToeBase", {-90, 0, -20}, true, false, false},
-    {"LowerBack", {0, 0, 0}, true, true, true},
-    {"Spine", {0, 0, 0}, true, true, true},
-    {"Spine1", {0, 0, 0}, true, true, true},
-    {"Neck", {0, 0, 0}, true, true, true},
-    {"Neck1", {0, 0, 0}, true, true, true},
-    {"Head", {0, 0, 0}, true, true, true},
-    {"LeftShoulder", {0, 0, 0}, false, true, true},
-    {"LeftArm", {180, -30, -90}, true, true, true},
-    {"LeftForeArm", {180, -30, -90}, true, false, false},
-    {"LeftHand", {0, 90, 90}, false, true, false},
-    {"LeftFingerBase", {0, 90, 90}, true, false, true},
-    {"LFingers", {0, 90, 90}, true, false, false},
-    {"LThumb", {-90, 45, 0}, true, false, true},
-    {"RightShoulder", {0, 0, 0}, false, true, true},
-    {"RightArm", {180, 30, 90}, true, true, true},
-    {"RightForeArm", {180, 30, 90}, true, false, false},
-    {"RightHand", {0, -90, -90}, false, true, false},
-    {"RightFingerBase", {0, -90, -90}, true, false, true},
-    {"RFingers", {0, -90, -90}, true, false, false},
-    {"RThumb", {-90, -45, 0}, true, false, true},
+    {"Hips", "root", {0, 0, 0}, true, true, true},
+    {"LHipJoint", "lhipjoint", {0, 0, 0}, false, false, false},
+    {"LeftUpLeg", "lfemur", {0, 0, 20}, true, true, true},
+    {"LeftLeg", "ltibia", {0, 0, 20}, true, false, false},
+    {"LeftFoot", "lfoot", {-90, 0, 20}, true, false, true},
+    {"LeftToeBase", "ltoes", {-90, 0, 20}, true, false, false},
+    {"RHipJoint", "rhipjoint", {0, 0, 0}, false, false, false},
+    {"RightUpLeg", "rfemur", {0, 0, -20}, true, true, true},
+    {"RightLeg", "rtibia", {0, 0, -20}, true, false, false},
+    {"RightFoot", "rfoot", {-90, 0, -20}, true, false, true},
+    {"RightToeBase", "rtoes", {-90, 0, -20}, true, false, false},
+    {"LowerBack", "lowerback", {0, 0, 0}, true, true, true},
+    {"Spine", "upperback", {0, 0, 0}, true, true, true},
+    {"Spine1", "thorax", {0, 0, 0}, true, true, true},
+    {"Neck", "lowerneck", {0, 0, 0}, true, true, true},
+    {"Neck1", "upperneck", {0, 0, 0}, true, true, true},
+    {"Head", "head", {0, 0, 0}, true, true, true},
+    {"LeftShoulder", "lclavicle", {0, 0, 0}, false, true, true},
+    {"LeftArm", "lhumerus", {180, -30, -90}, true, true, true},
+    {"LeftForeArm", "lradius", {180, -30, -90}, true, false, false},
+    {"LeftHand", "lwrist", {0, 90, 90}, false, true, false},
+    {"LeftFingerBase", "lhand", {0, 90, 90}, true, false, true},
+    {"LFingers", "lfingers", {0, 90, 90}, true, false, false},
+    {"LThumb", "lthumb", {-90, 45, 0}, true, false, true},
+    {"RightShoulder", "rclavicle", {0, 0, 0}, false, true, true},
+    {"RightArm", "rhumerus", {180, 30, 90}, true, true, true},
+    {"RightForeArm", "rradius", {180, 30, 90}, true, false, false},
+    {"RightHand", "rwrist", {0, -90, -90}, false, true, false},
+    {"RightFingerBase", "rhand", {0, -90, -90}, true, false, true},
+    {"RFingers", "rfingers", {0, -90, -90}, true, false, false},
+    {"RThumb", "rthumb", {-90, -45, 0}, true, false, true},
 };
 
 const CmuBone* CmuBoneNamed(std::string_view name) {
   for (const CmuBone& bone : kCmuBones) {
-    if (internal::EqualsIgnoreCase(name, bone.bvh_name)) return &bone;
+    if (internal::EqualsIgnoreCase(name, bone.bvh_name) ||
+        internal::EqualsIgnoreCase(name, bone.asf_name)) {
+      return &bone;
+    }
   }
   return nullptr;
 }

@@ -3,7 +3,8 @@
 //
 // Version 1 (channel values, the default) takes each body part's channel values as they are. For
 // a BVH converted from CMU's data, whose joints carry cgspeed's names (Hips, LHipJoint,
-// LeftUpLeg, ..., LThumb), the rotations are first turned back into the AMC's channel values: a
+// LeftUpLeg, ..., LThumb) or the ASF's (root, lhipjoint, lfemur, ..., as motionq's export
+// writes them), the rotations are first turned back into the AMC's channel values: a
 // BVH joint's rotation is about the world-aligned rest frame, an AMC bone's about the bone's own
 // axes, and CMU's skeletons all use one set of bone axes, so R = C^-1 L C with C those axes,
 // taken as Euler angles in the ASF's XYZ order and restricted to the bone's dofs. Such a BVH
@@ -59,8 +60,8 @@ absl::StatusOr<FeatureLayout> FeatureLayoutOf(const Skeleton& skeleton,
 // `map` places the joints (MapBvhJoints).
 absl::StatusOr<FeatureLayout> FeatureLayoutOf(const BvhSkeleton& skeleton, const BodyPartMap& map);
 
-// Whether the BVH skeleton's rotating joints are exactly cgspeed's CMU joints (names compared
-// ignoring case).
+// Whether the BVH skeleton's rotating joints are exactly CMU's, under cgspeed's joint names or
+// the ASF's segment names (compared ignoring case).
 bool IsCmuBvhRig(const BvhSkeleton& skeleton);
 
 // The frames as version 1 reads them: `motion` itself, or for a CMU BVH the AMC channel values

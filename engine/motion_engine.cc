@@ -657,7 +657,7 @@ absl::StatusOr<storage::SkeletonRecord> MotionEngine::GetSkeleton(std::int64_t s
 absl::StatusOr<ClipExport> MotionEngine::ExportClip(std::int64_t clip_id, ClipFormat format) {
   MOTIONQ_ASSIGN_OR_RETURN(ClipDetails clip, GetClip(clip_id, /*with_runs=*/false));
   if (format == ClipFormat::kStored) format = clip.format;
-  if (format != clip.format) {
+  if (format != clip.format && !(clip.format == ClipFormat::kAmc && format == ClipFormat::kBvh)) {
     return absl::InvalidArgumentError(
         absl::StrCat("clip ", clip_id, " is a ", ClipFormatName(clip.format),
                      " clip and cannot be exported as ", ClipFormatName(format)));
@@ -671,7 +671,51 @@ absl::StatusOr<ClipExport> MotionEngine::ExportClip(std::int64_t clip_id, ClipFo
     return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
   }
   if (!bytes.ok()) return bytes.status();
-  return ClipExport{std::move(clip), format, *std::move(bytes)};
+  if (format == clip.format)
+    return ClipExport{std::move(clip), format, ExportBytes(*std::move(bytes))};
+  MOTIONQ_ASSIGN_OR_RETURN(std::string bvh, AmcAsBvh(clip.record, *bytes));
+  MOTIONQ_ASSIGN_OR_RETURN(const storage::EncodedAmc hashed,
+                           storage::EncodeAmc(bvh, /*compress=*/false));
+  return ClipExport{std::move(clip), format, ExportBytes(std::move(bvh), hashed.content_hash)};
+}
+
+absl::StatusOr<std::string> MotionEngine::AmcAsBvh(const storage::ClipRecord& record,
+                                                   storage::RawAmcReader& amc) {
+  MOTIONQ_ASSIGN_OR_RETURN(auto skeleton, SkeletonById(record.metadata.skeleton_id));
+  std::string text(static_cast<std::size_t>(amc.size()), '\0');
+  std::size_t done = 0;
+  while (done < text.size()) {
+    MOTIONQ_ASSIGN_OR_RETURN(const std::size_t read,
+                             amc.Read(text.data() + done, text.size() - done));
+    if (read == 0) break;
+    done += read;
+  }
+  MOTIONQ_ASSIGN_OR_RETURN(
+      const Motion motion,
+      ParseAmc(text, skeleton->skeleton,
+               AmcReaderOptions{.source_name = record.metadata.name, .fps = record.metadata.fps}));
+  MOTIONQ_ASSIGN_OR_RETURN(const BvhClip bvh, BvhOfAcclaim(skeleton->skeleton, motion));
+  return WriteBvh(bvh.skeleton, bvh.motion);
+}
+
+ExportBytes::ExportBytes(storage::RawAmcReader stored)
+    : stored_(std::move(stored)), content_hash_(stored_->content_hash()) {}
+
+ExportBytes::ExportBytes(std::string converted, std::string content_hash)
+    : converted_(std::move(converted)), content_hash_(std::move(content_hash)) {}
+
+std::int64_t ExportBytes::size() const {
+  return stored_ ? stored_->size() : static_cast<std::int64_t>(converted_.size());
+}
+
+const std::string& ExportBytes::content_hash() const { return content_hash_; }
+
+absl::StatusOr<std::size_t> ExportBytes::Read(char* out, std::size_t capacity) {
+  if (stored_) return stored_->Read(out, capacity);
+  const std::size_t count = std::min(capacity, converted_.size() - read_);
+  std::copy_n(converted_.data() + read_, count, out);
+  read_ += count;
+  return count;
 }
 
 absl::StatusOr<std::unique_ptr<storage::DatabaseSnapshot>> MotionEngine::Backup(

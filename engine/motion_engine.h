@@ -204,13 +204,32 @@ struct TrainResult {
   double log_likelihood = 0;
 };
 
-// A stored clip on its way out: its details (without runs) and its bytes, read a piece at a
-// time. In the clip's own format the bytes are the uploaded ones and `bytes.content_hash()` is
-// their SHA-256.
+// The bytes of an export, read a piece at a time: the stored ones, expanded as they are read,
+// or a converted file held whole. Not thread-safe; movable.
+class ExportBytes {
+ public:
+  explicit ExportBytes(storage::RawAmcReader stored);
+  // `content_hash`: the lowercase hex SHA-256 of `converted`.
+  ExportBytes(std::string converted, std::string content_hash);
+
+  std::int64_t size() const;
+  const std::string& content_hash() const;
+  // As storage::RawAmcReader::Read.
+  absl::StatusOr<std::size_t> Read(char* out, std::size_t capacity);
+
+ private:
+  std::optional<storage::RawAmcReader> stored_;
+  std::string converted_;
+  std::string content_hash_;
+  std::size_t read_ = 0;
+};
+
+// A stored clip on its way out: its details (without runs) and its bytes. In the clip's own
+// format the bytes are the uploaded ones and `bytes.content_hash()` is their SHA-256.
 struct ClipExport {
   ClipDetails clip;
   ClipFormat format = ClipFormat::kAmc;  // never kStored
-  storage::RawAmcReader bytes;
+  ExportBytes bytes;
 };
 
 // What the engine has ingested since it was opened, through StoreClip.
@@ -263,8 +282,10 @@ class MotionEngine {
 
   // The stored skeleton (its ASF text as registered). NOT_FOUND for an unknown id.
   absl::StatusOr<storage::SkeletonRecord> GetSkeleton(std::int64_t skeleton_id);
-  // NOT_FOUND for an unknown clip; FAILED_PRECONDITION when the clip was stored without its
-  // bytes (retain_raw_amc off); INVALID_ARGUMENT for a format the clip cannot be given in.
+  // An AMC clip as BVH is converted (core/bvh_writer.h: the AMC's joint positions, and for a CMU
+  // skeleton its features, are kept). NOT_FOUND for an unknown clip; FAILED_PRECONDITION when
+  // the clip was stored without its bytes (retain_raw_amc off); INVALID_ARGUMENT for a BVH clip
+  // as AMC; DATA_LOSS for a damaged stored copy.
   absl::StatusOr<ClipExport> ExportClip(std::int64_t clip_id, ClipFormat format);
   // A consistent copy of the database taken while everything else goes on (MotionStore::
   // Snapshot; no writer lock is held). `keep_going` may stop it between steps.
@@ -294,6 +315,9 @@ class MotionEngine {
                               int* requantized_count);
   absl::Status ReloadIndexLocked();
   absl::StatusOr<ClipFormat> FormatOf(const storage::ClipRecord& record);
+  // The stored AMC clip `amc` converted to BVH text.
+  absl::StatusOr<std::string> AmcAsBvh(const storage::ClipRecord& record,
+                                       storage::RawAmcReader& amc);
   absl::StatusOr<SearchResult> Search(const search::SearchQuery& query,
                                       std::optional<std::int64_t> exclude,
                                       const SearchParams& params, std::int64_t codebook_version);

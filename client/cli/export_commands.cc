@@ -38,23 +38,31 @@ std::string Count(uint64_t n, absl::string_view noun) {
 struct ExportFlags {
   int64_t id = 0;
   std::string out;
+  std::string format;  // empty: as stored
 };
 
 int RunExport(CommandContext& context, const ExportFlags& flags) {
-  absl::StatusOr<v1::ExportedClip> header =
-      context.client.ExportClip(flags.id, v1::CLIP_FORMAT_UNSPECIFIED, flags.out);
+  v1::ClipFormat format = v1::CLIP_FORMAT_UNSPECIFIED;
+  if (!flags.format.empty()) {
+    absl::StatusOr<v1::ClipFormat> parsed = ParseClipFormat(flags.format);
+    if (!parsed.ok()) return UsageError(context, parsed.status().message());
+    format = *parsed;
+  }
+  absl::StatusOr<v1::ExportedClip> header = context.client.ExportClip(flags.id, format, flags.out);
   if (!header.ok()) return ReportError(context, absl::StrCat("export ", flags.id), header.status());
   if (context.json) {
     const Json json = {{"id", header->clip().clip_id()},
                        {"name", header->clip().name()},
                        {"file", flags.out},
+                       {"format", ClipFormatText(header->format())},
                        {"bytes", header->size_bytes()},
                        {"sha256", header->sha256()}};
     context.out << JsonText(json) << "\n";
     return kExitOk;
   }
-  context.out << absl::StrFormat("clip %d (%s) written to %s: %s, SHA-256 %s\n",
+  context.out << absl::StrFormat("clip %d (%s) written to %s: %s %s, SHA-256 %s\n",
                                  header->clip().clip_id(), header->clip().name(), flags.out,
+                                 absl::AsciiStrToUpper(ClipFormatText(header->format())),
                                  ByteSizeText(header->size_bytes()), header->sha256());
   return kExitOk;
 }
@@ -315,10 +323,11 @@ int RunExportDir(CommandContext& context, const ExportDirFlags& flags) {
 
 Command ExportCommand() {
   return {.name = "export",
-          .brief = "write a stored clip's file, exactly as uploaded",
-          .usage = "export ID --out FILE",
+          .brief = "write a stored clip's file, as uploaded or converted to BVH",
+          .usage = "export ID --out FILE [--format amc|bvh]",
           .summary =
-              "Writes stored clip ID to FILE, byte for byte as it was uploaded. The file is "
+              "Writes stored clip ID to FILE, byte for byte as it was uploaded, or with "
+              "--format bvh an AMC clip converted to BVH (same joint positions). The file is "
               "replaced only once every byte has arrived and its size and SHA-256 match the "
               "server's; on any failure FILE is left as it was.",
           .default_deadline = absl::Seconds(120),
@@ -326,6 +335,7 @@ Command ExportCommand() {
             auto flags = std::make_shared<ExportFlags>();
             AddInteger(app, "ID", &flags->id, 1, INT64_MAX, "ID", "the clip's id")->required();
             AddText(app, "--out", &flags->out, "FILE", "file to write")->required();
+            AddText(app, "--format", &flags->format, "FORMAT", "amc or bvh (default: as uploaded)");
             return [flags](CommandContext& context) { return RunExport(context, *flags); };
           }};
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "tests/client/cli_test_util.h"
 
 namespace motionq::client::testing {
@@ -151,6 +152,27 @@ TEST_F(ExportCliTest, ExportWritesOneClipAndMissingOnesExitWithTheirCode) {
       RunCli(With({"export", "99", "--out", file.string()}, server_.address()));
   EXPECT_EQ(missing.exit_code, 15) << missing.err;                      // 10 + NOT_FOUND
   EXPECT_EQ(ReadFileOrFail(file), ReadFileOrFail(TestDataPath(name)));  // left as it was
+}
+
+TEST_F(ExportCliTest, ExportAsBvhWritesAFileThatUploadsAndFindsItsAmc) {
+  const std::filesystem::path file = dir_.path() / "one.bvh";
+  const Value exported =
+      RunJson({"export", "3", "--format", "bvh", "--out", file.string()}, server_.address());
+  EXPECT_EQ(Member(exported, "format").string_value(), "bvh");
+  const std::string name = Member(exported, "name").string_value();
+  EXPECT_EQ(ReadFileOrFail(file).substr(0, 15), "HIERARCHY\nROOT ");
+  const Value search = RunJson({"search", "--bvh", file.string(), "-k", "1"}, server_.address());
+  const Value& hit = Member(search, "hits").list_value().values(0);
+  EXPECT_EQ(Member(hit, "name").string_value(), name);
+  // A BVH upload comes back as stored.
+  const Value uploaded = RunJson({"upload", "--bvh", file.string()}, server_.address());
+  const std::string id = absl::StrCat(Member(uploaded, "id").number_value());
+  const std::filesystem::path back = dir_.path() / "back.bvh";
+  RunJson({"export", id, "--out", back.string()}, server_.address());
+  EXPECT_EQ(ReadFileOrFail(back), ReadFileOrFail(file));
+  EXPECT_EQ(
+      RunCli(With({"export", "3", "--format", "c3d", "--out", "x"}, server_.address())).exit_code,
+      2);
 }
 
 TEST_F(ExportCliTest, BackupWritesADatabaseAnotherServerServes) {

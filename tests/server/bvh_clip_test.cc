@@ -222,6 +222,52 @@ TEST_F(BvhClipTest, ABvhClipCannotBeExportedAsAmc) {
   EXPECT_THAT(status.error_message(), HasSubstr("BVH clip and cannot be exported as AMC"));
 }
 
+// The export stream's header and bytes.
+std::pair<v1::ExportedClip, std::string> Export(TestServer& server, std::int64_t clip_id,
+                                                v1::ClipFormat format) {
+  grpc::ClientContext context;
+  v1::ExportClipRequest request;
+  request.set_clip_id(clip_id);
+  request.set_format(format);
+  auto reader = server.ingest().ExportClip(&context, request);
+  v1::ExportClipResponse message;
+  v1::ExportedClip header;
+  std::string bytes;
+  while (reader->Read(&message)) {
+    if (message.has_header()) {
+      header = message.header();
+    } else {
+      bytes += message.chunk();
+    }
+  }
+  const grpc::Status status = reader->Finish();
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  return {header, bytes};
+}
+
+TEST_F(BvhClipTest, AnAmcClipExportedAsBvhIsFoundAsThatClip) {
+  UploadAmcClips();
+  const auto [header, bvh] = Export(server_, 1, v1::CLIP_FORMAT_BVH);  // 01_01.amc
+  EXPECT_EQ(header.format(), v1::CLIP_FORMAT_BVH);
+  EXPECT_EQ(header.size_bytes(), bvh.size());
+  absl::StatusOr<BvhClip> read = ParseBvh(bvh);
+  ASSERT_TRUE(read.ok()) << read.status();
+  EXPECT_EQ(read->motion.frame_count(), 120);
+  EXPECT_EQ(read->skeleton.joints.front().name, "root");
+  // As AMC (its own format) it is the uploaded file.
+  EXPECT_EQ(Export(server_, 1, v1::CLIP_FORMAT_AMC).second, ReadTestData("bvh/01_01.amc"));
+
+  v1::ExampleMetadata metadata;
+  metadata.set_format(v1::CLIP_FORMAT_BVH);
+  metadata.mutable_options()->set_top_k(2);
+  v1::SearchResponse response;
+  const grpc::Status status = SearchByExample(server_.query(), metadata, bvh, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_GT(response.hits_size(), 0);
+  EXPECT_EQ(response.hits(0).name(), "01_01.amc");
+  EXPECT_LT(response.hits(0).distance(), 1e-6);
+}
+
 TEST_F(BvhClipTest, SearchByBvhExampleFindsTheAmcOfTheSameTrialFirst) {
   UploadAmcClips();
   v1::ExampleMetadata metadata;
