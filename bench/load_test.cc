@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "bench/measurements.h"
 #include "client/channel.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motionq/v1/ingest.grpc.pb.h"
@@ -41,6 +42,8 @@
 #include "util/file.h"
 
 namespace {
+
+using motionq::bench::Percentile;
 
 using Clock = std::chrono::steady_clock;
 
@@ -138,13 +141,6 @@ struct CallStats {
     return total;
   }
 };
-
-double Percentile(std::vector<double> values, double fraction) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const std::size_t index = static_cast<std::size_t>(fraction * (values.size() - 1) + 0.5);
-  return values[std::min(index, values.size() - 1)];
-}
 
 std::string CodeName(grpc::StatusCode code) {
   return absl::StatusCodeToString(static_cast<absl::StatusCode>(code));

@@ -32,6 +32,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
+#include "bench/measurements.h"
 #include "core/asf_reader.h"
 #include "core/codebook_file.h"
 #include "core/quantization.h"
@@ -45,6 +46,9 @@
 
 namespace motionq {
 namespace {
+
+using bench::Percentile;
+using bench::ProcStatusKb;
 
 using Clock = std::chrono::steady_clock;
 
@@ -63,22 +67,6 @@ struct Flags {
   std::string codebook = std::string(MOTIONQ_SOURCE_DIR) + "/data/default_codebook.pb";
   std::uint64_t seed = 1;
 };
-
-long ProcStatusKb(const char* field) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(field, 0) == 0) return std::atol(line.c_str() + std::strlen(field) + 1);
-  }
-  return -1;
-}
-
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const std::size_t at = std::min(values.size() - 1, static_cast<std::size_t>(p * values.size()));
-  return values[at];
-}
 
 double Milliseconds(Clock::duration d) {
   return std::chrono::duration<double, std::milli>(d).count();

@@ -64,6 +64,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "bench/measurements.h"
 #include "client/motionq_client.h"
 #include "core/asf_reader.h"
 #include "core/quantization.h"
@@ -81,6 +82,9 @@
 
 namespace motionq::server {
 namespace {
+
+using bench::Percentile;
+using bench::ProcStatusKb;
 
 using Clock = std::chrono::steady_clock;
 
@@ -321,23 +325,9 @@ std::string LoopedClip(const std::string& amc, int frames) {
   return out;
 }
 
-long ProcStatusKb(const char* field) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(field, 0) == 0) return std::atol(line.c_str() + std::strlen(field) + 1);
-  }
-  return -1;
-}
-
 double Median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   return values[values.size() / 2];
-}
-
-double Percentile(std::vector<double> values, double fraction) {
-  std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, static_cast<std::size_t>(fraction * values.size()))];
 }
 
 // Process CPU per call of `calls` sequential calls on one thread.
