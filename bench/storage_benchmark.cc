@@ -106,8 +106,12 @@ void BM_IngestClip(benchmark::State& state) {
   std::mt19937 rng(42);
   const std::string amc = SyntheticAmc(rng);
   NewClip clip;
-  clip.metadata = {"",    "86",    "walk",      {{"session", "1"}, {"site", "bench"}},
-                   120.0, kFrames, skeleton->id};
+  clip.metadata.label = "walk";
+  clip.metadata.subject = "86";
+  clip.metadata.tags = {{"session", "1"}, {"site", "bench"}};
+  clip.metadata.fps = 120.0;
+  clip.metadata.frame_count = kFrames;
+  clip.metadata.skeleton_id = skeleton->id;
   clip.features = SyntheticFeatures(rng);
   clip.window_seconds = 0.5;
   clip.stride_seconds = 0.125;

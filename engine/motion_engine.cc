@@ -52,14 +52,8 @@ namespace {
 IndexedClipInfo InfoOf(std::int64_t clip_id, storage::ClipMetadata metadata,
                        const Histogram& histogram, std::vector<FeaturePoint> normalised_features,
                        std::vector<Symbol> symbols) {
-  return {clip_id,
-          std::move(metadata.name),
-          std::move(metadata.label),
-          std::move(metadata.subject),
-          std::move(metadata.tags),
-          histogram,
-          std::move(normalised_features),
-          std::move(symbols)};
+  return {std::move(static_cast<ClipLabels&>(metadata)), clip_id, histogram,
+          std::move(normalised_features), std::move(symbols)};
 }
 
 std::int64_t FileSizeOrZero(const std::string& path) {
@@ -437,8 +431,7 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
   const FeatureConfig& features = codebook->codebook.features();
 
   storage::NewClip new_clip;
-  new_clip.metadata = {labels.name, labels.subject,   labels.label, labels.tags,
-                       clip.fps,    clip.frame_count, skeleton_id};
+  new_clip.metadata = {std::move(labels), clip.fps, clip.frame_count, skeleton_id};
   new_clip.amc = std::move(clip.amc);
   new_clip.features = std::move(clip.features);
   new_clip.window_seconds = features.window_seconds;

@@ -142,13 +142,6 @@ struct SkeletonRegistration {
   int channel_count = 0;
 };
 
-struct ClipLabels {
-  std::string name;
-  std::string label;
-  std::string subject;
-  storage::Tags tags;
-};
-
 // INVALID_ARGUMENT unless the name is non-empty and at most 256 bytes and the tag keys are
 // non-empty and distinct.
 absl::Status ValidateClipLabels(const ClipLabels& labels);

@@ -9,21 +9,17 @@
 #include <utility>
 #include <vector>
 
+#include "core/clip_labels.h"
 #include "core/codebook.h"
 #include "core/dtw.h"
 #include "core/symbol.h"
 
 namespace motionq::search {
 
-using Tags = std::vector<std::pair<std::string, std::string>>;
-
-// Immutable once indexed (shared with searches that hold it).
-struct IndexedClipInfo {
+// Its labels, then what searches compare. Immutable once indexed (shared with searches that
+// hold it).
+struct IndexedClipInfo : ClipLabels {
   std::int64_t clip_id = 0;
-  std::string name;
-  std::string label;
-  std::string subject;
-  Tags tags;
   Histogram histogram{};
   // One row per window, normalised under the index's codebook, in single precision. Empty
   // when not known: the clip then takes no part in DTW rankings.

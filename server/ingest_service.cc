@@ -31,7 +31,7 @@ grpc::Status IngestServiceImpl::UploadClip(grpc::ServerContext* context,
                                            grpc::ServerReader<v1::UploadClipRequest>* stream,
                                            v1::UploadClipResponse* response) {
   v1::ClipMetadata metadata;
-  engine::ClipLabels labels;
+  ClipLabels labels;
   // Labels are checked as soon as the metadata is in, before megabytes of AMC are read.
   const auto check_labels = [&labels](const v1::ClipMetadata& metadata) {
     labels = {metadata.name(), metadata.label(), metadata.subject(),

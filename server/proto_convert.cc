@@ -71,8 +71,8 @@ void ToProto(const engine::SearchResult& result, const engine::SearchParams& par
   ToProto(result.query_runs, proto->mutable_query_symbols());
 }
 
-storage::Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
-  storage::Tags out;
+Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
+  Tags out;
   out.reserve(tags.size());
   for (const v1::Tag& tag : tags) out.emplace_back(tag.key(), tag.value());
   return out;

@@ -28,7 +28,7 @@ void ToProto(const engine::ClipDetails& clip, v1::ClipSummary* proto);
 void ToProto(const engine::SearchResult& result, const engine::SearchParams& params,
              v1::SearchResponse* proto);
 
-storage::Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags);
+Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags);
 storage::ClipFilter StorageFilterFromProto(const v1::ClipFilter& filter);
 search::IndexFilter IndexFilterFromProto(const v1::ClipFilter& filter);
 

@@ -44,6 +44,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/clip_labels.h"
 #include "core/symbol.h"
 #include "storage/raw_amc_encoder.h"
 #include "storage/raw_amc_reader.h"
@@ -61,8 +62,6 @@ struct StoreOptions {
   int busy_timeout_ms = 5000;
 };
 
-using Tags = std::vector<std::pair<std::string, std::string>>;  // keys unique per clip
-
 struct NewSkeleton {
   std::string name;
   std::string asf_text;
@@ -79,12 +78,9 @@ struct SkeletonRecord {
   std::int64_t created_at_unix_ms = 0;
 };
 
-struct ClipMetadata {
-  std::string name;     // required
-  std::string subject;  // may be empty
-  std::string label;    // category; may be empty
-  Tags tags;            // returned sorted by key
-  double fps = 0;       // > 0
+// The clip's labels (tags returned sorted by key) and what its frames are.
+struct ClipMetadata : ClipLabels {
+  double fps = 0;  // > 0
   std::int64_t frame_count = 0;
   std::int64_t skeleton_id = 0;  // must exist
 };
