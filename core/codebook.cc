@@ -96,7 +96,7 @@ void LogJoint(const Points& x, const Mixture& m, Eigen::MatrixXd& log_joint) {
 }
 
 // Turns log_joint rows into responsibilities in place; returns the total log-likelihood.
-double Normalize(Eigen::MatrixXd& log_joint) {
+double ToResponsibilities(Eigen::MatrixXd& log_joint) {
   double total = 0;
   for (Eigen::Index i = 0; i < log_joint.rows(); ++i) {
     const double top = log_joint.row(i).maxCoeff();
@@ -117,7 +117,7 @@ EmResult RunEm(const Points& x, Mixture m, const TrainingOptions& options) {
   EmResult result;
   Eigen::MatrixXd r;
   LogJoint(x, m, r);
-  double log_likelihood = Normalize(r);
+  double log_likelihood = ToResponsibilities(r);
   result.trace.push_back(log_likelihood);
   for (int iteration = 1; iteration <= options.em_iterations; ++iteration) {
     // M-step.
@@ -142,7 +142,7 @@ EmResult RunEm(const Points& x, Mixture m, const TrainingOptions& options) {
     }
     // E-step.
     LogJoint(x, m, r);
-    const double next = Normalize(r);
+    const double next = ToResponsibilities(r);
     result.trace.push_back(next);
     result.iterations = iteration;
     const double gain = (next - log_likelihood) / n;
@@ -306,7 +306,7 @@ Codebook::Responsibilities Codebook::ResponsibilitiesOf(const FeatureMatrix& fea
   Mixture m{means_, weights_, variance_};
   Eigen::MatrixXd r;
   LogJoint(Normalise(features), m, r);
-  Normalize(r);
+  ToResponsibilities(r);
   return r;
 }
 
@@ -314,7 +314,7 @@ double Codebook::LogLikelihood(const FeatureMatrix& features) const {
   Mixture m{means_, weights_, variance_};
   Eigen::MatrixXd r;
   LogJoint(Normalise(features), m, r);
-  return Normalize(r);
+  return ToResponsibilities(r);
 }
 
 std::vector<Symbol> Codebook::Quantize(const FeatureMatrix& features) const {
