@@ -2,16 +2,15 @@
 // refused call never reaches the engine (nothing read, nothing stored):
 //
 // 1. the caller's token (server/auth.h), when the server has a tokens file, for the role the
-//    method needs: UNAUTHENTICATED / PERMISSION_DENIED;
-//      read:  QueryService (SearchById, SearchByExample), IngestService.GetClip, .ListClips,
-//             .ExportClip, .GetSkeleton
-//      write: IngestService.RegisterSkeleton, .UploadClip, .DeleteClip, AdminService (all,
-//             Backup included)
+//    method needs (server/call_policy.h): UNAUTHENTICATED / PERMISSION_DENIED;
 // 2. for the clip streams (UploadClip, SearchByExample), a place in the UploadAdmission bound,
 //    waited for up to CallGuards::upload_wait: RESOURCE_EXHAUSTED when none came free. The place
 //    is held until the implementation returns.
 //
 // The health and reflection services are not wrapped and stay open.
+//
+// Each front end exists because a gRPC C++ server interceptor cannot end a call with a status
+// of its own before the handler runs; it only forwards, naming its method for the policy.
 //
 // Thread safety: as the wrapped services. The implementations, the token table and the
 // admission must outlive the front ends.

@@ -12,6 +12,8 @@
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -19,6 +21,7 @@
 #include "motionq/v1/admin.grpc.pb.h"
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
+#include "server/call_policy.h"
 #include "tests/server/security_test_util.h"
 #include "tests/server/server_test_util.h"
 
@@ -152,6 +155,21 @@ class AuthServerTest : public ::testing::Test {
   std::unique_ptr<v1::IngestService::Stub> ingest_;
   std::unique_ptr<v1::AdminService::Stub> admin_;
 };
+
+TEST_F(AuthServerTest, TheCallPolicyTableNamesEveryMethodOnce) {
+  const std::vector<std::string> methods = AllMethods();
+  std::set<std::string_view> listed;
+  for (const CallPolicy& policy : CallPolicies()) {
+    EXPECT_TRUE(listed.insert(policy.method).second) << "listed twice: " << policy.method;
+    EXPECT_NE(std::find(methods.begin(), methods.end(), policy.method), methods.end())
+        << "no such method: " << policy.method;
+  }
+  EXPECT_EQ(listed.size(), methods.size());
+  for (const std::string& method : methods) {
+    EXPECT_NE(FindCallPolicy(method), nullptr) << "no policy for " << method;
+  }
+  EXPECT_EQ(FindCallPolicy("/grpc.health.v1.Health/Check"), nullptr);
+}
 
 TEST_F(AuthServerTest, EveryMethodRefusesMissingOrUnknownTokens) {
   const std::vector<std::string> methods = AllMethods();
@@ -295,12 +313,24 @@ TEST_F(AuthServerTest, TokensNeverReachTheLog) {
       "capture", std::make_shared<spdlog::sinks::ostream_sink_mt>(log));
   capture->set_level(spdlog::level::trace);
   spdlog::set_default_logger(capture);
+  const std::vector<std::string> methods = AllMethods();
   for (const std::string& token : {std::string(kReadToken), std::string(kWriteToken),
                                    std::string("wrong-token-0123456789abcdef")}) {
-    for (const std::string& method : AllMethods()) testing::RawCall(channel_, method, "", token);
+    for (const std::string& method : methods) testing::RawCall(channel_, method, "", token);
   }
   spdlog::set_default_logger(previous);
-  EXPECT_THAT(log.str(), Not(HasSubstr("token-0123456789abcdef")));
+  // The capture saw the calls (each logs one line when it ends), refused ones included...
+  const std::string text = log.str();
+  std::size_t logged = 0;
+  for (std::size_t at = text.find("rpc method="); at != std::string::npos;
+       at = text.find("rpc method=", at + 1)) {
+    ++logged;
+  }
+  EXPECT_EQ(logged, 3 * methods.size()) << text;
+  EXPECT_THAT(text, HasSubstr("code=UNAUTHENTICATED"));
+  EXPECT_THAT(text, HasSubstr("code=PERMISSION_DENIED"));
+  // ...and never a token.
+  EXPECT_THAT(text, Not(HasSubstr("token-0123456789abcdef")));
 }
 
 }  // namespace

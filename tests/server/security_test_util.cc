@@ -62,17 +62,31 @@ grpc::Status RawCall(const std::shared_ptr<grpc::Channel>& channel, const std::s
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
   if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
-  auto call = stub.PrepareUnaryCall(&context, method, ToBuffer(request), &queue);
-  call->StartCall();
-  grpc::ByteBuffer reply;
+  // One operation at a time on the generic (bidirectional) call: start, send the request and
+  // half-close, read every response until the stream ends, then the status.
+  const auto await = [&queue]() {
+    void* tag = nullptr;
+    bool ok = false;
+    EXPECT_TRUE(queue.Next(&tag, &ok));
+    return ok;
+  };
+  std::unique_ptr<grpc::GenericClientAsyncReaderWriter> call =
+      stub.PrepareCall(&context, method, &queue);
+  call->StartCall(nullptr);
+  if (await()) {
+    call->WriteLast(ToBuffer(request), grpc::WriteOptions(), nullptr);
+    await();
+    bool first = true;
+    grpc::ByteBuffer reply;
+    for (call->Read(&reply, nullptr); await(); call->Read(&reply, nullptr)) {
+      if (first && response != nullptr) *response = ToString(reply);
+      first = false;
+    }
+  }
   grpc::Status status;
-  int tag = 1;
-  call->Finish(&reply, &status, &tag);
-  void* got = nullptr;
-  bool ok = false;
-  EXPECT_TRUE(queue.Next(&got, &ok));
-  EXPECT_EQ(got, &tag);
-  if (response != nullptr) *response = status.ok() ? ToString(reply) : "";
+  call->Finish(&status, nullptr);
+  await();
+  if (response != nullptr && !status.ok()) response->clear();
   return status;
 }
 

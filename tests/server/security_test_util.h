@@ -37,9 +37,9 @@ class SecuredServer {
   std::unique_ptr<MotionqServer> server_;
 };
 
-// A unary call of `method` ("/pkg.Service/Method") with raw request bytes; client-streaming
-// methods get the bytes as their one message. `token` (if not empty) goes in as
-// "authorization: Bearer TOKEN". The deadline is 10 s.
+// A call of `method` ("/pkg.Service/Method") of any shape, with raw request bytes as its one
+// request message; every response message is read, and `*response` (if not null) is the first.
+// `token` (if not empty) goes in as "authorization: Bearer TOKEN". The deadline is 10 s.
 grpc::Status RawCall(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
                      const std::string& request, const std::string& token = "",
                      std::string* response = nullptr);
