@@ -5,9 +5,10 @@ namespace motionq::server {
 std::optional<UploadAdmission::Ticket> UploadAdmission::Admit(
     std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (!released_.wait_until(lock, deadline, [&] { return in_flight_ < limit_; })) {
-    return std::nullopt;
-  }
+  ++waiting_;
+  const bool admitted = released_.wait_until(lock, deadline, [&] { return in_flight_ < limit_; });
+  --waiting_;
+  if (!admitted) return std::nullopt;
   ++in_flight_;
   return Ticket(this);
 }
@@ -15,6 +16,11 @@ std::optional<UploadAdmission::Ticket> UploadAdmission::Admit(
 int UploadAdmission::in_flight() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return in_flight_;
+}
+
+int UploadAdmission::waiting() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return waiting_;
 }
 
 void UploadAdmission::Release() {

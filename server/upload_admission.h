@@ -46,6 +46,8 @@ class UploadAdmission {
 
   int limit() const { return limit_; }
   int in_flight() const;
+  // Streams inside Admit, waiting for a place.
+  int waiting() const;
 
  private:
   void Release();
@@ -54,6 +56,7 @@ class UploadAdmission {
   mutable std::mutex mutex_;
   std::condition_variable released_;
   int in_flight_ = 0;  // guarded by mutex_
+  int waiting_ = 0;    // guarded by mutex_
 };
 
 }  // namespace motionq::server

@@ -14,21 +14,14 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "util/file.h"
 
 namespace motionq::server::metrics {
 namespace {
 
-absl::StatusOr<std::string> ReadProcFile(const char* path) {
-  std::ifstream in(path);
-  if (!in) return absl::InternalError(absl::StrCat("cannot read ", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // "btime SECONDS" of /proc/stat.
 absl::StatusOr<double> BootTimeSeconds() {
-  absl::StatusOr<std::string> stat = ReadProcFile("/proc/stat");
+  absl::StatusOr<std::string> stat = ReadFile("/proc/stat");
   if (!stat.ok()) return stat.status();
   for (absl::string_view line : absl::StrSplit(*stat, '\n')) {
     if (!absl::ConsumePrefix(&line, "btime ")) continue;
@@ -72,7 +65,7 @@ absl::StatusOr<ProcessFigures> ParseProcStat(absl::string_view stat, long ticks_
 }
 
 absl::StatusOr<ProcessFigures> ReadProcessFigures() {
-  absl::StatusOr<std::string> stat = ReadProcFile("/proc/self/stat");
+  absl::StatusOr<std::string> stat = ReadFile("/proc/self/stat");
   if (!stat.ok()) return stat.status();
   absl::StatusOr<double> boot = BootTimeSeconds();
   if (!boot.ok()) return boot.status();

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -86,11 +87,22 @@ TEST(MotionqClientTest, MissingFileFailsLocallyAndStoresNothing) {
 
 TEST(MotionqClientTest, RetriesWhileTheServerIsUnavailableUntilItComesUp) {
   TempDir dir;
-  const int port = PickFreePort();
-  const std::string address = "127.0.0.1:" + std::to_string(port);
+  // A socket on the port takes the client's first connection and drops it, so the client has
+  // certainly failed once when the server starts there.
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in bound{};
+  bound.sin_family = AF_INET;
+  bound.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof bound;
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&bound), sizeof bound), 0);
+  ASSERT_EQ(listen(fd, 4), 0);
+  ASSERT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &length), 0);
+  const std::string address = "127.0.0.1:" + std::to_string(ntohs(bound.sin_port));
   std::unique_ptr<ServerProcess> server;
   std::thread starter([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    pollfd first{fd, POLLIN, 0};
+    if (poll(&first, 1, 30000) == 1) close(accept(fd, nullptr, nullptr));
+    close(fd);
     server = std::make_unique<ServerProcess>(dir.path() / "motionq.db",
                                              std::vector<std::string>{"--listen", address});
   });

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -144,21 +145,30 @@ TEST_F(BackupExportTest, GetSkeletonReturnsTheRegisteredAsfText) {
 TEST_F(BackupExportTest, BackupDuringUploadsHoldsEveryAcknowledgedClipWhole) {
   // Uploads keep coming from another thread while the backup runs.
   std::mutex mutex;
+  std::condition_variable acknowledgement;
   std::map<std::int64_t, std::string> acknowledged;  // id -> sample file
   std::atomic<bool> stop{false};
   std::thread uploader([&] {
     for (int n = 0; !stop; ++n) {
       const SampleClip& sample = kSampleClips[n % std::size(kSampleClips)];
       const std::int64_t id = Upload(server_, "upload-" + std::to_string(n), sample);
-      std::lock_guard lock(mutex);
-      acknowledged[id] = sample.amc;
+      {
+        std::lock_guard lock(mutex);
+        acknowledged[id] = sample.amc;
+      }
+      acknowledgement.notify_one();
     }
   });
   const auto acknowledged_count = [&] {
     std::lock_guard lock(mutex);
     return acknowledged.size();
   };
-  while (acknowledged_count() < 8) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto wait_for_acknowledged = [&](std::size_t count) {
+    std::unique_lock lock(mutex);
+    return acknowledgement.wait_for(lock, std::chrono::seconds(60),
+                                    [&] { return acknowledged.size() >= count; });
+  };
+  EXPECT_TRUE(wait_for_acknowledged(8));
   std::map<std::int64_t, std::string> before;
   {
     std::lock_guard lock(mutex);
@@ -169,9 +179,7 @@ TEST_F(BackupExportTest, BackupDuringUploadsHoldsEveryAcknowledgedClipWhole) {
   std::string bytes;
   const grpc::Status status = Backup(server_.admin(), &header, &bytes, &trailer);
   const std::size_t at_end = acknowledged_count();
-  while (acknowledged_count() < at_end + 2) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the server kept serving
-  }
+  EXPECT_TRUE(wait_for_acknowledged(at_end + 2));  // the server kept serving
   stop = true;
   uploader.join();
   ASSERT_TRUE(status.ok()) << status.error_message();

@@ -76,6 +76,7 @@ TEST(FaultTest, SigkillMidUploadsKeepsEveryAcknowledgedClipAndNothingHalfWritten
 
   std::vector<Acknowledged> acknowledged;
   std::mutex mutex;
+  std::condition_variable acknowledgement;
   std::atomic<int> attempted{0};
   {
     ServerProcess server(db_path);
@@ -96,20 +97,20 @@ TEST(FaultTest, SigkillMidUploadsKeepsEveryAcknowledgedClipAndNothingHalfWritten
           const grpc::Status status =
               UploadClip(*stub, ClipMetadataFor(name, skeleton_id, "run"), amc, &response, 8192);
           if (!status.ok()) return;  // the server is gone
-          std::lock_guard<std::mutex> lock(mutex);
-          acknowledged.push_back({response.clip_id(), name, response.frame_count()});
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            acknowledged.push_back({response.clip_id(), name, response.frame_count()});
+          }
+          acknowledgement.notify_one();
         }
       });
     }
-    // Kill while uploads are in flight: as soon as enough have been acknowledged.
-    const auto give_up = Clock::now() + std::chrono::seconds(120);
-    while (Clock::now() < give_up) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (acknowledged.size() >= kAcknowledgedBeforeKill) break;
-      }
-      server.log();  // keeps the server's stderr pipe drained
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // Kill while uploads are in flight: as soon as enough have been acknowledged. (The server
+    // logs a line per call; a few dozen fit in its stderr pipe, which nothing drains meanwhile.)
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      acknowledgement.wait_for(lock, std::chrono::seconds(120),
+                               [&] { return acknowledged.size() >= kAcknowledgedBeforeKill; });
     }
     server.Signal(SIGKILL);
     EXPECT_EQ(server.WaitForExit(std::chrono::seconds(10)), 128 + SIGKILL);
@@ -180,6 +181,7 @@ struct HalfUpload {
 
 TEST(FaultTest, StalledAndDisconnectedUploadsLeaveNothingAndBlockNobody) {
   TempDir dir;
+  const LogCapture log(spdlog::level::debug);  // says when a clip stream is admitted
   TestServer server(TestServerOptions((dir.path() / "motionq.db").string()));
   const std::int64_t skeleton_id = RegisterSkeleton(server.ingest());
   const std::string amc = ReadTestData("141_01.amc");
@@ -229,11 +231,15 @@ TEST(FaultTest, StalledAndDisconnectedUploadsLeaveNothingAndBlockNobody) {
     writer->Write(request);
     request.set_amc_chunk(amc.substr(0, amc.size() / 2));
     writer->Write(request);
-    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    // Never half-closed: the call can only end by its deadline.
     EXPECT_EQ(writer->Finish().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   }
 
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the handlers unwind
+  // Every upload the server admitted has ended (its handler logs one line when it returns), so
+  // none can store anything after the listing below.
+  const int admitted = log.Count("clip stream admitted");
+  EXPECT_TRUE(log.WaitFor("IngestService/UploadClip code=", admitted, std::chrono::seconds(30)))
+      << log.Text();
   const std::vector<v1::ClipSummary> stored = ListAll(server.ingest());
   ASSERT_EQ(stored.size(), 1u);
   EXPECT_EQ(stored[0].name(), "other");

@@ -12,7 +12,6 @@
 #include <chrono>
 #include <optional>
 #include <string>
-#include <thread>
 
 #include "server/server_config.h"
 #include "tests/server/security_test_util.h"
@@ -93,6 +92,7 @@ TEST(HardenedServerTest, ExcessUploadsAreResourceExhaustedAndOthersAreServed) {
   ServerOptions options = TestServerOptions((dir.path() / "motionq.db").string());
   options.max_concurrent_uploads = 1;
   options.upload_admission_wait = std::chrono::milliseconds(200);
+  const LogCapture log(spdlog::level::debug);  // says when a clip stream is admitted
   TestServer server(options);
   grpc::ClientContext register_context;
   v1::RegisterSkeletonRequest register_request;
@@ -111,7 +111,7 @@ TEST(HardenedServerTest, ExcessUploadsAreResourceExhaustedAndOthersAreServed) {
   ASSERT_TRUE(held->Write(request));
   request.set_amc_chunk(amc.substr(0, 1000));
   ASSERT_TRUE(held->Write(request));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the handler has started
+  ASSERT_TRUE(log.WaitFor("clip stream admitted", 1, std::chrono::seconds(30))) << log.Text();
 
   // ...so another upload and a search by example are refused after a short wait, with a clear
   // message...
@@ -159,12 +159,9 @@ TEST(HardenedServerTest, BinaryRefusesAPublicPlaintextAddressWithoutInsecure) {
   ServerProcess loopback(db);
   ASSERT_FALSE(loopback.address().empty());
   // The security line follows the "listening on" line the constructor waited for.
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (loopback.log().find("security:") == std::string::npos &&
-         std::chrono::steady_clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  EXPECT_THAT(loopback.log(), HasSubstr("security: plaintext (no TLS), loopback only"));
+  EXPECT_TRUE(
+      loopback.WaitForLog("security: plaintext (no TLS), loopback only", std::chrono::seconds(10)))
+      << loopback.log();
 }
 
 }  // namespace

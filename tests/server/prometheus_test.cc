@@ -24,6 +24,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "tests/server/server_test_util.h"
+#include "tests/testing/subprocess.h"
+#include "util/file.h"
 
 // Last: through <resolv.h> it defines the macro _res, which Eigen's headers use as a name.
 #include <httplib.h>
@@ -35,20 +37,9 @@
 namespace motionq::server::testing {
 namespace {
 
+using ::motionq::testing::PickFreePort;
+using ::motionq::testing::WaitForChild;
 using Clock = std::chrono::steady_clock;
-
-// A loopback port nobody listens on right now.
-int FreeLoopbackPort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)), 0);
-  socklen_t length = sizeof(address);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-  ::close(fd);
-  return ntohs(address.sin_port);
-}
 
 // Prometheus as a child process, its output in a log file; stopped (SIGTERM, then SIGKILL)
 // on destruction.
@@ -84,19 +75,13 @@ class PrometheusProcess {
   ~PrometheusProcess() {
     if (pid_ <= 0) return;
     ::kill(pid_, SIGTERM);
-    for (int i = 0; i < 100; ++i) {
-      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+    if (WaitForChild(pid_, std::chrono::seconds(5)) >= 0) return;
     ::kill(pid_, SIGKILL);
     ::waitpid(pid_, nullptr, 0);
   }
 
   std::string log() const {
-    std::ifstream in(log_path_);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
+    return ReadFile(log_path_.string()).value_or("");
   }
 
  private:
@@ -122,10 +107,7 @@ int RunPromtool(const std::string& args, const std::filesystem::path& input, std
   const int status = std::system(absl::StrCat("'", MOTIONQ_PROMTOOL, "' ", args, " < '",
                                               input.string(), "' > '", printed.string(), "' 2>&1")
                                      .c_str());
-  std::ifstream in(printed);
-  std::ostringstream text;
-  text << in.rdbuf();
-  *output = text.str();
+  *output = ReadFileOrFail(printed);
   std::filesystem::remove(printed);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -170,7 +152,7 @@ TEST(PrometheusTest, CountsReadBackThroughPrometheusEqualTheCallsMade) {
   const std::string target = metrics.substr(std::string("http://").size(),
                                             metrics.size() - std::string("http:///metrics").size());
 
-  const int web_port = FreeLoopbackPort();
+  const int web_port = PickFreePort();
   PrometheusProcess prometheus(dir.path(), web_port, target);
   httplib::Client client("127.0.0.1", web_port);
   client.set_connection_timeout(std::chrono::seconds(2));
@@ -205,7 +187,6 @@ TEST(PrometheusTest, CountsReadBackThroughPrometheusEqualTheCallsMade) {
     ASSERT_TRUE(UploadClip(server.ingest(), metadata, amc, &response).ok());
     ids.push_back(response.clip_id());
     upload_bytes += static_cast<double>(amc.size());
-    std::this_thread::sleep_for(std::chrono::milliseconds(80));
   }
   for (int i = 0; i < kSearches; ++i) {
     grpc::ClientContext context;
@@ -213,7 +194,6 @@ TEST(PrometheusTest, CountsReadBackThroughPrometheusEqualTheCallsMade) {
     request.set_clip_id(ids[i % ids.size()]);
     v1::SearchResponse response;
     ASSERT_TRUE(server.query().SearchById(&context, request, &response).ok());
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   for (int i = 0; i < kMissing; ++i) {
     grpc::ClientContext context;

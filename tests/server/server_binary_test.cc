@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <string>
-#include <thread>
 
 #include "storage/motion_store.h"
 #include "tests/server/server_test_util.h"
@@ -20,7 +19,8 @@ namespace {
 TEST(ServerBinaryTest, SigtermLetsTheInFlightUploadFinishThenExitsCleanly) {
   TempDir dir;
   const std::string db_path = (dir.path() / "motionq.db").string();
-  ServerProcess process(db_path, {"--shutdown-grace-seconds", "10"});
+  // At debug level the server says when it admits a clip stream.
+  ServerProcess process(db_path, {"--shutdown-grace-seconds", "10", "--log-level", "debug"});
   ASSERT_FALSE(process.address().empty());
   auto channel = grpc::CreateChannel(process.address(), grpc::InsecureChannelCredentials());
   auto ingest = v1::IngestService::NewStub(channel);
@@ -42,10 +42,12 @@ TEST(ServerBinaryTest, SigtermLetsTheInFlightUploadFinishThenExitsCleanly) {
   ASSERT_TRUE(writer->Write(request));
   request.set_amc_chunk(amc.substr(0, amc.size() / 2));
   ASSERT_TRUE(writer->Write(request));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(process.WaitForLog("clip stream admitted", std::chrono::seconds(30)))
+      << process.log();
 
+  // The rest of the clip goes once the shutdown has begun.
   process.Signal(SIGTERM);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(process.WaitForLog("shutting down", std::chrono::seconds(30))) << process.log();
   request.set_amc_chunk(amc.substr(amc.size() / 2));
   EXPECT_TRUE(writer->Write(request));
   writer->WritesDone();

@@ -409,6 +409,7 @@ TEST(ServerLimitsTest, UploadsOverTheLimitAreResourceExhausted) {
 }
 
 TEST_F(ServerTest, DeadlineExpiringMidUploadStoresNothing) {
+  const LogCapture log;  // the upload's handler logs one line when it returns
   const std::string amc = ReadTestData("07_01.amc");
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(300));
@@ -419,11 +420,10 @@ TEST_F(ServerTest, DeadlineExpiringMidUploadStoresNothing) {
   ASSERT_TRUE(writer->Write(request));
   request.set_amc_chunk(amc.substr(0, amc.size() / 2));
   ASSERT_TRUE(writer->Write(request));
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
-  request.set_amc_chunk(amc.substr(amc.size() / 2));
-  writer->Write(request);
-  writer->WritesDone();
+  // The rest never comes: the call can only end by its deadline.
   EXPECT_EQ(writer->Finish().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_TRUE(log.WaitFor("IngestService/UploadClip code=", 1, std::chrono::seconds(30)))
+      << log.Text();
   EXPECT_EQ(server_.ClipCount(), 0u);
 }
 

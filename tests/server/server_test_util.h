@@ -16,6 +16,7 @@
 #include "motionq/v1/query.grpc.pb.h"
 #include "server/server.h"
 #include "tests/testing/files.h"
+#include "tests/testing/log_capture.h"
 #include "tests/testing/server_process.h"
 #include "tests/testing/temp_dir.h"
 
@@ -35,6 +36,8 @@ inline constexpr SampleClip kSampleClips[] = {
     {"141_01.amc", "07.asf", "run"}, {"131_07.amc", "131.asf", "jump"},
 };
 
+using ::motionq::testing::LogCapture;
+using ::motionq::testing::ReadFileOrFail;
 using ::motionq::testing::ReadTestData;
 using ::motionq::testing::ServerProcess;
 using ::motionq::testing::TempDir;

@@ -42,12 +42,14 @@ TEST(UploadAdmissionTest, AWaitingStreamGetsThePlaceThatComesFree) {
   EXPECT_GE(Now() - start, std::chrono::milliseconds(50));
 
   std::thread releaser([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // Once the stream below waits for the place (it holds none, so it cannot get past Admit).
+    while (admission.waiting() == 0) std::this_thread::yield();
     held.reset();
   });
   EXPECT_TRUE(admission.Admit(Now() + std::chrono::seconds(30)).has_value());
   releaser.join();
   EXPECT_EQ(admission.in_flight(), 0);
+  EXPECT_EQ(admission.waiting(), 0);
 }
 
 TEST(UploadAdmissionTest, NeverAdmitsMoreThanTheLimitUnderContention) {

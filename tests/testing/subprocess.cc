@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -85,6 +86,22 @@ ProcessResult RunBinary(const std::string& binary, const std::vector<std::string
   waitpid(pid, &status, 0);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return result;
+}
+
+int WaitForChild(pid_t pid, std::chrono::milliseconds timeout) {
+  // A pidfd becomes readable when the process exits: no polling of waitpid.
+  const int pidfd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
+  if (pidfd < 0) {
+    ADD_FAILURE() << "pidfd_open(" << pid << ") failed";
+    return -1;
+  }
+  pollfd exited{pidfd, POLLIN, 0};
+  const int ready = poll(&exited, 1, static_cast<int>(timeout.count()));
+  close(pidfd);
+  if (ready != 1) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 int PickFreePort() {

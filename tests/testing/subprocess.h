@@ -3,6 +3,9 @@
 #ifndef MOTIONQ_TESTS_TESTING_SUBPROCESS_H_
 #define MOTIONQ_TESTS_TESTING_SUBPROCESS_H_
 
+#include <sys/types.h>
+
+#include <chrono>
 #include <map>
 #include <string>
 #include <vector>
@@ -20,6 +23,10 @@ struct ProcessResult {
 // plus `env`.
 ProcessResult RunBinary(const std::string& binary, const std::vector<std::string>& args,
                         const std::map<std::string, std::string>& env = {});
+
+// Waits for the child `pid` to exit: its exit status (128 + signal for a signal), or -1 if it
+// has not exited within `timeout` (it is then left running).
+int WaitForChild(pid_t pid, std::chrono::milliseconds timeout);
 
 // A loopback port that was free a moment ago (bound to 0, then released).
 int PickFreePort();
