@@ -1,6 +1,7 @@
 #include "server/metrics/metrics_endpoint.h"
 
 #include <httplib.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 
 #include <atomic>
@@ -95,6 +96,7 @@ absl::StatusOr<std::unique_ptr<MetricsEndpoint>> MetricsEndpoint::Start(
       return;
     }
     response.set_content(render(), kPrometheusTextContentType);
+    spdlog::debug("metrics page rendered for {}", request.remote_addr);
   });
 
   if (address.port == 0) {

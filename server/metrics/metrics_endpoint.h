@@ -1,5 +1,6 @@
 // MetricsEndpoint: serves GET /metrics over HTTP (cpp-httplib) for Prometheus to scrape; any
-// other path is 404. The page is rendered afresh for each scrape by the caller's function.
+// other path is 404. The page is rendered afresh for each scrape by the caller's function; each
+// rendering logs one line at debug level.
 //
 // Security follows the gRPC port's rules (server/tls.h, server/auth.h): a non-loopback address
 // needs TLS and tokens, or --insecure; with TLS files the endpoint speaks HTTPS with the same

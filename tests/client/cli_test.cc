@@ -534,20 +534,13 @@ TEST(CliUsageTest, UnreachableServerFailsClearlyWithinTheDeadline) {
 TEST(CliUsageTest, ServerThatNeverAnswersHitsTheDeadline) {
   // A socket that accepts TCP connections (the kernel does, from the backlog) but never speaks
   // HTTP/2: the call can only end by its deadline.
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t length = sizeof address;
-  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
-  ASSERT_EQ(listen(fd, 16), 0);
-  ASSERT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length), 0);
-  const std::string server = "127.0.0.1:" + std::to_string(ntohs(address.sin_port));
+  LoopbackListener listener;
+  ASSERT_GE(listener.fd(), 0);
+  const std::string server = listener.address();
 
   const auto start = std::chrono::steady_clock::now();
   const CliResult result = RunCli({"health", "--server", server, "--deadline", "1"});
   const auto elapsed = std::chrono::steady_clock::now() - start;
-  close(fd);
   EXPECT_EQ(result.exit_code, 14) << result.err;  // 10 + DEADLINE_EXCEEDED
   EXPECT_NE(result.err.find("DEADLINE_EXCEEDED"), std::string::npos) << result.err;
   EXPECT_GE(elapsed, std::chrono::milliseconds(900));

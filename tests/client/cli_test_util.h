@@ -19,6 +19,7 @@
 
 namespace motionq::client::testing {
 
+using ::motionq::testing::LoopbackListener;
 using ::motionq::testing::PickFreePort;
 using ::motionq::testing::ReadFileOrFail;
 using ::motionq::testing::ServerProcess;

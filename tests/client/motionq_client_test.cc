@@ -3,7 +3,6 @@
 #include "client/motionq_client.h"
 
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -89,20 +88,14 @@ TEST(MotionqClientTest, RetriesWhileTheServerIsUnavailableUntilItComesUp) {
   TempDir dir;
   // A socket on the port takes the client's first connection and drops it, so the client has
   // certainly failed once when the server starts there.
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in bound{};
-  bound.sin_family = AF_INET;
-  bound.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t length = sizeof bound;
-  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&bound), sizeof bound), 0);
-  ASSERT_EQ(listen(fd, 4), 0);
-  ASSERT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &length), 0);
-  const std::string address = "127.0.0.1:" + std::to_string(ntohs(bound.sin_port));
+  LoopbackListener listener(4);
+  ASSERT_GE(listener.fd(), 0);
+  const std::string address = listener.address();
   std::unique_ptr<ServerProcess> server;
   std::thread starter([&] {
-    pollfd first{fd, POLLIN, 0};
-    if (poll(&first, 1, 30000) == 1) close(accept(fd, nullptr, nullptr));
-    close(fd);
+    pollfd first{listener.fd(), POLLIN, 0};
+    if (poll(&first, 1, 30000) == 1) close(accept(listener.fd(), nullptr, nullptr));
+    listener.Close();
     server = std::make_unique<ServerProcess>(dir.path() / "motionq.db",
                                              std::vector<std::string>{"--listen", address});
   });
@@ -126,21 +119,14 @@ TEST(MotionqClientTest, RetriesWhileTheServerIsUnavailableUntilItComesUp) {
 
 TEST(MotionqClientTest, TheDeadlineBoundsAllAttemptsTogether) {
   // Accepts TCP connections but never answers.
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t length = sizeof address;
-  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
-  ASSERT_EQ(listen(fd, 16), 0);
-  ASSERT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length), 0);
-  Client client = MakeClient("127.0.0.1:" + std::to_string(ntohs(address.sin_port)),
-                             {.deadline = absl::Milliseconds(800), .max_attempts = 5});
+  LoopbackListener listener;
+  ASSERT_GE(listener.fd(), 0);
+  Client client =
+      MakeClient(listener.address(), {.deadline = absl::Milliseconds(800), .max_attempts = 5});
   const auto start = std::chrono::steady_clock::now();
   const absl::StatusOr<v1::UploadClipResponse> response =
       client.UploadClip(Metadata("07_01.amc", "07.asf"), TestDataPath("07_01.amc"));
   const auto elapsed = std::chrono::steady_clock::now() - start;
-  close(fd);
   EXPECT_TRUE(absl::IsDeadlineExceeded(response.status())) << response.status();
   EXPECT_GE(elapsed, std::chrono::milliseconds(700));
   EXPECT_LT(elapsed, std::chrono::milliseconds(2000));

@@ -19,7 +19,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -39,7 +38,8 @@ namespace {
 
 using ::motionq::testing::PickFreePort;
 using ::motionq::testing::WaitForChild;
-using Clock = std::chrono::steady_clock;
+
+constexpr char kRendered[] = "metrics page rendered";
 
 // Prometheus as a child process, its output in a log file; stopped (SIGTERM, then SIGKILL)
 // on destruction.
@@ -80,9 +80,7 @@ class PrometheusProcess {
     ::waitpid(pid_, nullptr, 0);
   }
 
-  std::string log() const {
-    return ReadFile(log_path_.string()).value_or("");
-  }
+  std::string log() const { return ReadFile(log_path_.string()).value_or(""); }
 
  private:
   pid_t pid_ = -1;
@@ -143,7 +141,8 @@ TEST(PrometheusTest, PromtoolFindsNothingToCorrectInTheMetricsOrTheSampleConfig)
 TEST(PrometheusTest, CountsReadBackThroughPrometheusEqualTheCallsMade) {
   ASSERT_NE(std::string(MOTIONQ_PROMETHEUS), "")
       << "the prometheus binary was not found at configure time: run scripts/install-deps.sh";
-  spdlog::set_level(spdlog::level::warn);
+  // The endpoint logs each page it renders: the scrapes are the events this test waits for.
+  const LogCapture log(spdlog::level::debug);
   TempDir dir;
   ServerOptions options = TestServerOptions((dir.path() / "motionq.db").string());
   options.metrics_listen = "127.0.0.1:0";
@@ -156,14 +155,12 @@ TEST(PrometheusTest, CountsReadBackThroughPrometheusEqualTheCallsMade) {
   PrometheusProcess prometheus(dir.path(), web_port, target);
   httplib::Client client("127.0.0.1", web_port);
   client.set_connection_timeout(std::chrono::seconds(2));
-  const auto ready_by = Clock::now() + std::chrono::seconds(60);
-  bool ready = false;
-  while (!ready && Clock::now() < ready_by) {
-    auto response = client.Get("/-/ready");
-    ready = response && response->status == 200;
-    if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  ASSERT_TRUE(ready) << "prometheus did not become ready; its log:\n" << prometheus.log();
+  // Prometheus scrapes only once it is ready to answer queries.
+  ASSERT_TRUE(log.WaitFor(kRendered, 1, std::chrono::seconds(60)))
+      << "prometheus never scraped; its log:\n"
+      << prometheus.log();
+  const auto ready = client.Get("/-/ready");
+  ASSERT_TRUE(ready && ready->status == 200) << prometheus.log();
 
   // The calls, while Prometheus scrapes every second.
   struct Sample {
@@ -219,14 +216,13 @@ TEST(PrometheusTest, CountsReadBackThroughPrometheusEqualTheCallsMade) {
       {"motionq_clips_indexed", kUploads},
       {"up{job=\"motionq\"}", 1},
   };
-  // Prometheus answers from its last scrape: wait for one that came after the calls.
+  // Prometheus answers from its last stored scrape. A page rendered after the calls begins
+  // after the next "rendered" line (one may be under way now), and its samples are stored
+  // before Prometheus starts the scrape after it: three more pages.
+  const int rendered = log.Count(kRendered);
+  ASSERT_TRUE(log.WaitFor(kRendered, rendered + 3, std::chrono::seconds(30))) << prometheus.log();
   std::map<std::string, double> seen;
-  const auto deadline = Clock::now() + std::chrono::seconds(30);
-  while (true) {
-    for (const auto& [query, value] : expected) seen[query] = Query(client, query);
-    if (seen == expected || Clock::now() > deadline) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(250));
-  }
+  for (const auto& [query, value] : expected) seen[query] = Query(client, query);
   for (const auto& [query, value] : expected) {
     EXPECT_EQ(seen[query], value) << query;
   }

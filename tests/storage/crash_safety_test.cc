@@ -1,12 +1,13 @@
 // A writer process killed with SIGKILL mid-write must leave a database that opens, passes
 // PRAGMA integrity_check, and holds every acknowledged clip whole and no partial one.
+#include <poll.h>
 #include <signal.h>
+#include <sys/inotify.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <thread>
 
 #include "gtest/gtest.h"
 #include "storage/motion_store.h"
@@ -77,6 +78,29 @@ std::int64_t FileSize(const std::string& path) {
   return stat(path.c_str(), &info) == 0 ? info.st_size : 0;
 }
 
+// Waits until the file at `path` (which exists) holds at least `size` bytes, woken by each write
+// to it; false if `timeout` passes first.
+bool WaitForFileSize(const std::string& path, std::int64_t size,
+                     std::chrono::milliseconds timeout) {
+  const int fd = inotify_init1(IN_CLOEXEC | IN_NONBLOCK);
+  EXPECT_GE(fd, 0);
+  EXPECT_GE(inotify_add_watch(fd, path.c_str(), IN_MODIFY), 0) << path;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool reached = false;
+  // The size is checked after the watch is in place, so no write goes unseen.
+  while (!(reached = FileSize(path) >= size)) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    pollfd modified{fd, POLLIN, 0};
+    if (left.count() <= 0 || poll(&modified, 1, static_cast<int>(left.count())) != 1) break;
+    char events[4096];
+    while (read(fd, events, sizeof events) > 0) {
+    }
+  }
+  close(fd);
+  return reached;
+}
+
 // Opens the killed writer's file and checks it: returns how many clips it holds, each of
 // which must be whole and byte-exact.
 int VerifyAfterCrash(const std::string& path, const std::vector<int>& windows) {
@@ -135,10 +159,7 @@ TEST(CrashSafetyTest, KillDuringALargeClipKeepsEarlierClipsAndNoneOfTheLargeOne)
     const std::int64_t wal_at_ack = FileSize(path + "-wal");
     // Somewhere between 10% and 70% of the large clip's bytes.
     const std::int64_t threshold = wal_at_ack + (kLargeWindows * 24) * (1 + 2 * round) / 10;
-    auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (FileSize(path + "-wal") < threshold && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::microseconds(50));
-    }
+    EXPECT_TRUE(WaitForFileSize(path + "-wal", threshold, std::chrono::seconds(20)));
     Kill(pid);
     const int acks = 1 + ReadAcks(ack_fd);
     close(ack_fd);
@@ -151,8 +172,9 @@ TEST(CrashSafetyTest, KillDuringALargeClipKeepsEarlierClipsAndNoneOfTheLargeOne)
   EXPECT_GT(interrupted, 0);
 }
 
-// Kill at arbitrary moments of a stream of uploads.
-TEST(CrashSafetyTest, KillAtRandomMomentsLeavesOnlyWholeClips) {
+// Kill at different points of a stream of uploads: right after the writer acknowledged clip
+// 1, 4, 7, ..., i.e. while it writes the next one.
+TEST(CrashSafetyTest, KillMidStreamLeavesOnlyWholeClips) {
   const std::vector<int> windows(200, 5'000);
   for (int round = 0; round < 5; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));
@@ -161,9 +183,11 @@ TEST(CrashSafetyTest, KillAtRandomMomentsLeavesOnlyWholeClips) {
     PrepareStore(path);
     int ack_fd = -1;
     pid_t pid = StartWriter(path, windows, &ack_fd);
-    std::this_thread::sleep_for(std::chrono::milliseconds(30 + 45 * round));
+    const int acks_before_kill = 1 + 3 * round;
+    char byte;
+    for (int n = 0; n < acks_before_kill; ++n) ASSERT_EQ(read(ack_fd, &byte, 1), 1);
     Kill(pid);
-    const int acks = ReadAcks(ack_fd);
+    const int acks = acks_before_kill + ReadAcks(ack_fd);
     close(ack_fd);
     const int present = VerifyAfterCrash(path, windows);
     EXPECT_GE(present, acks) << "an acknowledged clip was lost";

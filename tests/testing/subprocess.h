@@ -31,6 +31,26 @@ int WaitForChild(pid_t pid, std::chrono::milliseconds timeout);
 // A loopback port that was free a moment ago (bound to 0, then released).
 int PickFreePort();
 
+// A TCP socket listening on 127.0.0.1 at a port the OS chose, for clients to meet a peer that
+// accepts connections (the kernel does, into the backlog) but never speaks gRPC. Closed on
+// destruction or by Close. A failure to listen is a test failure (fd() is then -1).
+class LoopbackListener {
+ public:
+  explicit LoopbackListener(int backlog = 16);
+  ~LoopbackListener();
+  LoopbackListener(const LoopbackListener&) = delete;
+  LoopbackListener& operator=(const LoopbackListener&) = delete;
+
+  int fd() const { return fd_; }
+  // "127.0.0.1:PORT".
+  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
+  void Close();
+
+ private:
+  int fd_ = -1;
+  int port_ = 0;
+};
+
 }  // namespace motionq::testing
 
 #endif  // MOTIONQ_TESTS_TESTING_SUBPROCESS_H_
