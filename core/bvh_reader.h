@@ -67,7 +67,7 @@ class BvhReader {
   // once, for the declared frame count but at most for as many frames as `bytes` can hold, not
   // grown as the frames arrive. Growing reallocates and copies it about log2(frames) times, and
   // with glibc's default malloc the fresh pages of every copy fault: on cgspeed's 01_01 that
-  // was 5x the cost of parsing the numbers. Call before the first Feed.
+  // costs 5x as much as parsing the numbers. Call before the first Feed.
   void SetSizeHint(std::size_t bytes) { size_hint_ = bytes; }
 
   // Consumes the next piece of text. Lines and CRLF pairs may be split across chunks.

@@ -130,8 +130,8 @@ __attribute__((target_clones("avx2", "default"))) bool AllFinite(const double* v
 }
 
 // One pass over the frames in storage order (the motion is row-major), writing every part.
-// This pass touches every value and used to cost as much as all the eigen-solves: hence one
-// vectorised path for all columns (PartTransform) instead of a loop per kind of column.
+// This pass touches every value, so a plain loop per kind of column costs as much as all the
+// eigen-solves: hence one vectorised path for all columns (PartTransform).
 absl::Status BuildPartData(const Motion& motion, const BodyPartChannels& parts,
                            FeatureVariant variant, std::array<PartData, kBodyPartCount>& out) {
   const int frames = motion.frame_count();

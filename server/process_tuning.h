@@ -3,15 +3,15 @@
 // malloc: one upload moves tens of megabytes through short-lived buffers (gRPC messages, the AMC
 // text, the parsed frames, the compressed copy). With glibc's defaults, blocks that large are
 // mmap'ed and unmapped again, or trimmed off the top of the heap, on every free, so each upload
-// pays fresh page faults and TLB shootdowns for all of them; on the 2-core VM here that was half
-// the server time of a 10,000-frame upload. Serving blocks below 32 MiB from the heap, keeping
-// up to 128 MiB of freed memory there and one arena per core lets the next upload reuse warm
-// pages.
+// pays fresh page faults and TLB shootdowns for all of them, a large share of a large upload's
+// server time (bench/server_benchmark.cc measures uploads). Serving blocks below 32 MiB from
+// the heap, keeping up to 128 MiB of freed memory there and one arena per core lets the next
+// upload reuse warm pages.
 //
 // Mutexes: Debian's abseil is built with deadlock detection on, so every absl::Mutex that gRPC
-// locks also updates a process-wide lock graph under a global spin lock; perf put abseil's mutex
-// code at 5% of a loaded server's CPU with it, 2.7% without. The server's own locks are std::
-// ones and tested under sanitizers.
+// locks also updates a process-wide lock graph under a global spin lock, which roughly doubles
+// the CPU a loaded server spends in abseil's mutex code. Detection is turned off: the server's
+// own locks are std:: ones and tested under sanitizers.
 //
 // Call once at start-up, before other threads exist. The malloc part has no effect with another
 // C library.

@@ -1,10 +1,11 @@
 // Four doubles as one value, for the small dense kernels of the window features.
 //
 // GCC 12 at -O2 vectorises only loops that need neither a remainder nor a runtime check, which
-// excludes every loop whose length is a runtime dimension: the kernels' target_clones("avx2")
-// copies were scalar code. Written with this type, each operation is one AVX2 instruction in
-// the avx2 clone and two SSE2 instructions in the default one, at any optimisation level, with
-// the same rounding as the scalar loop (no reassociation, no contraction across elements).
+// excludes every loop whose length is a runtime dimension: plain loops in the kernels'
+// target_clones("avx2") copies stay scalar. Written with this type, each operation is one AVX2
+// instruction in the avx2 clone and two SSE2 instructions in the default one, at any
+// optimisation level, with the same rounding as the scalar loop (no reassociation, no
+// contraction across elements).
 //
 // Arrays of Double4 are views of double arrays whose length is a multiple of 4 (PadToDouble4);
 // unaligned access is allowed, and GCC and Clang let vector types alias their element type.
