@@ -74,7 +74,7 @@ void LargestEigenvalueSolver::ResetStart() {
 }
 
 // Cloned too, so that the vector kernels above inline as AVX2 code.
-__attribute__((target_clones("avx2", "default"))) double LargestEigenvalueSolver::Solve(
+__attribute__((target_clones("avx2", "default"))) double LargestEigenvalueSolver::SolveCloned(
     const Eigen::MatrixXd& matrix) {
   const int d = static_cast<int>(matrix.rows());
   const int steps = std::min(kSteps, d);
@@ -136,5 +136,7 @@ __attribute__((target_clones("avx2", "default"))) double LargestEigenvalueSolver
   }
   return ritz;
 }
+
+double LargestEigenvalueSolver::Solve(const Eigen::MatrixXd& matrix) { return SolveCloned(matrix); }
 
 }  // namespace motionq::internal

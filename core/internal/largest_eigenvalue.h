@@ -29,6 +29,10 @@ class LargestEigenvalueSolver {
 
  private:
   void ResetStart();
+  // Solve's body, compiled for AVX2 and for the baseline (target_clones). Called only from
+  // Solve in the same file: clang 14 names the dispatcher of a cloned function "NAME.ifunc", so
+  // a caller in another file would not link.
+  double SolveCloned(const Eigen::MatrixXd& matrix);
 
   Eigen::VectorXd start_;
   Eigen::VectorXd product_;
