@@ -3,6 +3,8 @@
 # then prints executions per second and coverage (libFuzzer's cov: edges and ft: features).
 #
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 60)] [TARGET...]
+# Without TARGETs: every motionq_fuzzer(...) target of fuzz/CMakeLists.txt. CI (.ci/run) runs
+# each for a few seconds so that a fuzz target cannot stop building unseen; long runs find bugs.
 # Environment: JOBS (default 2), BUILD_DIR (default build-fuzz).
 #
 # Seeds come from tests/data (AMC and BVH clips shortened to their first 3 frames, so each
@@ -15,7 +17,10 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(asf_reader_fuzzer amc_reader_fuzzer bvh_reader_fuzzer codebook_file_fuzzer)
+if [ ${#targets[@]} -eq 0 ]; then
+  mapfile -t targets < <(sed -n 's/^motionq_fuzzer(\([a-z0-9_]*\)).*/\1/p' fuzz/CMakeLists.txt)
+fi
+[ ${#targets[@]} -gt 0 ] || { echo "fuzz: no targets in fuzz/CMakeLists.txt" >&2; exit 1; }
 build_dir="${BUILD_DIR:-build-fuzz}"
 jobs="${JOBS:-2}"
 
@@ -27,7 +32,9 @@ cmake --build "$build_dir" -j"$jobs" --target "${targets[@]}"
 # --- seeds -----------------------------------------------------------------------------------
 seeds="$build_dir/seeds"
 rm -rf "$seeds"
-mkdir -p "$seeds"/{asf_reader_fuzzer,amc_reader_fuzzer,bvh_reader_fuzzer,codebook_file_fuzzer}
+for target in "${targets[@]}" asf_reader_fuzzer amc_reader_fuzzer bvh_reader_fuzzer codebook_file_fuzzer; do
+  mkdir -p "$seeds/$target"
+done
 cp tests/data/*.asf "$seeds/asf_reader_fuzzer/"
 # AMC inputs start with 4 bytes choosing chunk sizes (see fuzz/amc_reader_fuzzer.cc): all zero
 # means one chunk; otherwise small and uneven sizes, so lines and CRLF pairs split.

@@ -15,8 +15,9 @@ packages=(
   python3-grpcio python3-grpc-tools
   openssl sqlite3
 )
-# Only the tests run these: a real Prometheus scrapes the server in tests/server/prometheus_test.
-test_packages=(prometheus)
+# Only the tests and CI need these: a real Prometheus scrapes the server in
+# tests/server/prometheus_test; clang and its libFuzzer runtime build fuzz/ (scripts/fuzz.sh).
+test_packages=(prometheus clang libclang-rt-14-dev)
 
 case "${1:-}" in
   --build-only) ;;
