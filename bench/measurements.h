@@ -9,6 +9,8 @@ namespace motionq::bench {
 // The value at `fraction` (0.5: the median; 0.99: p99) of `values`, nearest rank from below;
 // 0 for no values.
 double Percentile(std::vector<double> values, double fraction);
+// CPU time of the calling thread in ms: steadier than wall time on a shared machine.
+double ThreadCpuMilliseconds();
 // A "VmRSS:"-style field of /proc/self/status in kB; -1 when absent.
 long ProcStatusKb(const char* field);
 

@@ -49,6 +49,7 @@ namespace {
 
 using bench::Percentile;
 using bench::ProcStatusKb;
+using bench::ThreadCpuMilliseconds;
 
 using Clock = std::chrono::steady_clock;
 
@@ -70,13 +71,6 @@ struct Flags {
 
 double Milliseconds(Clock::duration d) {
   return std::chrono::duration<double, std::milli>(d).count();
-}
-
-// CPU time of the calling thread: steadier than wall time on a shared machine.
-double ThreadCpuMilliseconds() {
-  timespec now;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return now.tv_sec * 1e3 + now.tv_nsec / 1e6;
 }
 
 search::IndexedClipInfo Indexed(std::int64_t id, std::string name, const FeatureMatrix& raw,

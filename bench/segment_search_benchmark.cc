@@ -21,11 +21,10 @@
 #include <string>
 #include <vector>
 
+#include "bench/measurements.h"
 #include "core/codebook_file.h"
 #include "search/internal/subsequence_dtw.h"
 #include "search/subsequence_search.h"
-#include "tools/clip_list.h"
-#include "tools/clip_set.h"
 #include "tools/motion_corpus.h"
 #include "util/command_line.h"
 #include "util/status.h"
@@ -46,43 +45,18 @@ struct Flags {
   std::uint64_t seed = 1;
 };
 
-// CPU time of the calling thread: steadier than wall time on a shared machine.
-double CpuMilliseconds() {
-  timespec now;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return now.tv_sec * 1e3 + now.tv_nsec / 1e6;
-}
-
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, static_cast<std::size_t>(p * values.size()))];
-}
-
 struct Query {
   std::vector<FeaturePoint> features;
   std::int64_t clip_id;  // where the piece was taken from
   int first_window;
 };
 
-// The raw window features of every clip in --cmu-dir.
-absl::StatusOr<std::vector<FeatureMatrix>> SourceFeatures(const Flags& flags,
-                                                          const FeatureConfig& config) {
-  MOTIONQ_ASSIGN_OR_RETURN(const std::vector<tools::ListedClip> listed,
-                           tools::ListAmcFolder(flags.cmu_dir, flags.fallback_skeleton));
-  tools::LoadOptions load;
-  load.features = config;
-  MOTIONQ_ASSIGN_OR_RETURN(std::vector<tools::LoadedClip> loaded,
-                           tools::LoadClips(flags.cmu_dir, listed, load));
-  std::vector<FeatureMatrix> sources;
-  for (tools::LoadedClip& clip : loaded) sources.push_back(std::move(clip.features));
-  return sources;
-}
-
 int Run(const Flags& flags) {
   absl::StatusOr<Codebook> codebook = ReadCodebookFile(flags.codebook);
   absl::StatusOr<std::vector<FeatureMatrix>> sources =
-      codebook.ok() ? SourceFeatures(flags, codebook->features()) : codebook.status();
+      codebook.ok()
+          ? tools::LoadSourceFeatures(flags.cmu_dir, flags.fallback_skeleton, codebook->features())
+          : codebook.status();
   if (!sources.ok()) {
     std::fprintf(stderr, "segment_search_benchmark: %s\n", sources.status().ToString().c_str());
     return 1;
@@ -132,9 +106,9 @@ int Run(const Flags& flags) {
   for (const Query& query : queries) {
     search::SearchQuery search_query;
     search_query.features = query.features;
-    const double start = CpuMilliseconds();
+    const double start = bench::ThreadCpuMilliseconds();
     auto matches = search::FindSegments(search_query, clips, options, &stats);
-    cpu.push_back(CpuMilliseconds() - start);
+    cpu.push_back(bench::ThreadCpuMilliseconds() - start);
     if (!matches.ok()) {
       std::fprintf(stderr, "%s\n", matches.status().ToString().c_str());
       return 1;
@@ -149,8 +123,8 @@ int Run(const Flags& flags) {
   std::printf(
       "bounded (query %d windows, k %d, band %.2f, one thread): CPU p50 %.2f ms, p99 %.2f ms, "
       "max %.2f ms over %zu queries\n",
-      piece, flags.k, flags.band, Percentile(cpu, 0.5), Percentile(cpu, 0.99), Percentile(cpu, 1.0),
-      queries.size());
+      piece, flags.k, flags.band, bench::Percentile(cpu, 0.5), bench::Percentile(cpu, 0.99),
+      bench::Percentile(cpu, 1.0), queries.size());
   std::printf(
       "  removed by the bounds: %.1f%% of clips (nearest-point bound), %.1f%% of the starts "
       "left (reverse pass); DTW cells computed %.2f%% of the exhaustive search's (%.0f vs %.0f "
@@ -166,10 +140,10 @@ int Run(const Flags& flags) {
   for (int q = 0; q < exhaustive; ++q) {
     search::SearchQuery search_query;
     search_query.features = queries[q].features;
-    const double start = CpuMilliseconds();
+    const double start = bench::ThreadCpuMilliseconds();
     const std::vector<search::SegmentMatch> all = search::internal::SearchSegments(
         search_query, clips, options, search::internal::Pruning::kExhaustive, nullptr);
-    exhaustive_cpu.push_back(CpuMilliseconds() - start);
+    exhaustive_cpu.push_back(bench::ThreadCpuMilliseconds() - start);
     same_queries_cpu.push_back(cpu[q]);
     const auto& bounded = results[q];
     differ += all.size() != bounded.size();
@@ -183,8 +157,8 @@ int Run(const Flags& flags) {
     std::printf(
         "exhaustive (one thread): CPU p50 %.1f ms over %d queries; on those the bounded search "
         "takes %.1fx less CPU at p50; %d of their matches differ\n",
-        Percentile(exhaustive_cpu, 0.5), exhaustive,
-        Percentile(exhaustive_cpu, 0.5) / Percentile(same_queries_cpu, 0.5), differ);
+        bench::Percentile(exhaustive_cpu, 0.5), exhaustive,
+        bench::Percentile(exhaustive_cpu, 0.5) / bench::Percentile(same_queries_cpu, 0.5), differ);
   }
   return 0;
 }

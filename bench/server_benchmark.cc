@@ -74,8 +74,6 @@
 #include "server/process_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
-#include "tools/clip_list.h"
-#include "tools/clip_set.h"
 #include "tools/motion_corpus.h"
 #include "util/command_line.h"
 #include "util/file.h"
@@ -136,22 +134,6 @@ void Check(const absl::Status& status, const char* what) {
     std::fprintf(stderr, "%s: %s\n", what, status.ToString().c_str());
     std::exit(1);
   }
-}
-
-// Raw window features of the real clips in `folder`; exits 1 (after saying why) on failure.
-std::vector<FeatureMatrix> SourceFeaturesOrExit(const std::string& folder,
-                                                const std::string& fallback_skeleton,
-                                                const FeatureConfig& features) {
-  auto listed = tools::ListAmcFolder(folder, fallback_skeleton);
-  Check(listed.status(), "ListAmcFolder");
-  tools::LoadOptions load;
-  load.features = features;
-  auto loaded = tools::LoadClips(folder, *listed, load);
-  Check(loaded.status(), "LoadClips");
-  std::vector<FeatureMatrix> sources;
-  for (tools::LoadedClip& clip : *loaded) sources.push_back(std::move(clip.features));
-  std::printf("stored clips made from %zu real clips in %s\n", sources.size(), folder.c_str());
-  return sources;
 }
 
 // Clips made from real ones (tools/motion_corpus.h), quantized by the codebook as uploads are.
@@ -566,9 +548,11 @@ int Run(const Flags& flags) {
   Check(server.status(), "Start");
   const std::string asf = ReadFileOrExit(data + "/07.asf");
   const std::string cmu_dir = std::filesystem::is_directory(flags.cmu_dir) ? flags.cmu_dir : data;
-  Populate((*server)->engine(), flags.clips, asf,
-           SourceFeaturesOrExit(cmu_dir, flags.fallback_skeleton,
-                                (*server)->engine().codebook()->codebook.features()));
+  auto sources = tools::LoadSourceFeatures(cmu_dir, flags.fallback_skeleton,
+                                           (*server)->engine().codebook()->codebook.features());
+  Check(sources.status(), "LoadSourceFeatures");
+  std::printf("stored clips made from %zu real clips in %s\n", sources->size(), cmu_dir.c_str());
+  Populate((*server)->engine(), flags.clips, asf, *std::move(sources));
 
   auto channel = grpc::CreateChannel((*server)->address(), grpc::InsecureChannelCredentials());
   auto health = grpc::health::v1::Health::NewStub(channel);

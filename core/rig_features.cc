@@ -196,64 +196,69 @@ Eigen::Quaterniond JointRotation(const Joint& joint, const double* row, double r
   return joint.frame * q * joint.frame.conjugate();
 }
 
-}  // namespace
-
-absl::StatusOr<RigFeatureLayout> RigFeatureLayoutOf(const Skeleton& skeleton,
-                                                    const BodyPartMap& map) {
+// What both formats share: the rig, its rest pose and the joints' parts; `make_joint(source
+// index, part)` reads a joint's channels, `place_root(layout)` the root's frame, translation
+// columns and rest position.
+template <typename SkeletonType, typename MakeJoint, typename PlaceRoot>
+absl::StatusOr<RigFeatureLayout> LayoutOf(const SkeletonType& skeleton, const BodyPartMap& map,
+                                          const char* noun, const char* dofs,
+                                          const MakeJoint& make_joint,
+                                          const PlaceRoot& place_root) {
   MOTIONQ_ASSIGN_OR_RETURN(Rig rig, RigOf(skeleton));
   MOTIONQ_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> rest, RestPositions(skeleton, rig));
   RigFeatureLayout layout;
   layout.channel_count = skeleton.channel_count();
-  // A bone's rotation about its own axes, C left out: C R C^-1 has C times R's rotation vector,
-  // which leaves the features alone (see the header).
-  MOTIONQ_ASSIGN_OR_RETURN(
-      std::vector<BodyPart> part_of,
-      PlaceJoints(
-          rig, map, "segment", "dofs",
-          [&](int s, BodyPart part) { return AsfJoint(skeleton, s, part); }, layout));
-  layout.root = AsfJoint(skeleton, 0, BodyPart::kTorso);
-  const double axis_radians =
-      skeleton.units.angle == AngleUnit::kDegrees ? std::numbers::pi / 180 : 1.0;
-  layout.root.frame =
-      EulerRotation(skeleton.root_axis_order,
-                    Eigen::Vector3d(skeleton.root_orientation[0], skeleton.root_orientation[1],
-                                    skeleton.root_orientation[2]) *
-                        axis_radians);
-  const Segment& root = skeleton.segments[0];
-  for (std::size_t d = 0; d < root.dofs.size(); ++d) {
-    const int axis = static_cast<int>(root.dofs[d]) - static_cast<int>(Dof::kTx);
-    if (axis >= 0 && axis < 3) layout.root_translation_column[axis] = static_cast<int>(d);
-  }
-  layout.root_rest_position = Eigen::Vector3d(skeleton.root_position[0], skeleton.root_position[1],
-                                              skeleton.root_position[2]);
+  MOTIONQ_ASSIGN_OR_RETURN(std::vector<BodyPart> part_of,
+                           PlaceJoints(rig, map, noun, dofs, make_joint, layout));
+  layout.root = make_joint(0, BodyPart::kTorso);
+  place_root(layout);
   MOTIONQ_RETURN_IF_ERROR(CheckParts(layout));
   MOTIONQ_RETURN_IF_ERROR(MeasureRestPose(rig, rest, part_of, layout));
   return layout;
 }
 
+}  // namespace
+
+absl::StatusOr<RigFeatureLayout> RigFeatureLayoutOf(const Skeleton& skeleton,
+                                                    const BodyPartMap& map) {
+  // A bone's rotation about its own axes, C left out: C R C^-1 has C times R's rotation vector,
+  // which leaves the features alone (see the header).
+  return LayoutOf(
+      skeleton, map, "segment", "dofs",
+      [&](int s, BodyPart part) { return AsfJoint(skeleton, s, part); },
+      [&](RigFeatureLayout& layout) {
+        const double axis_radians =
+            skeleton.units.angle == AngleUnit::kDegrees ? std::numbers::pi / 180 : 1.0;
+        layout.root.frame =
+            EulerRotation(skeleton.root_axis_order, Eigen::Vector3d(skeleton.root_orientation[0],
+                                                                    skeleton.root_orientation[1],
+                                                                    skeleton.root_orientation[2]) *
+                                                        axis_radians);
+        const Segment& root = skeleton.segments[0];
+        for (std::size_t d = 0; d < root.dofs.size(); ++d) {
+          const int axis = static_cast<int>(root.dofs[d]) - static_cast<int>(Dof::kTx);
+          if (axis >= 0 && axis < 3) layout.root_translation_column[axis] = static_cast<int>(d);
+        }
+        layout.root_rest_position = Eigen::Vector3d(
+            skeleton.root_position[0], skeleton.root_position[1], skeleton.root_position[2]);
+      });
+}
+
 absl::StatusOr<RigFeatureLayout> RigFeatureLayoutOf(const BvhSkeleton& skeleton,
                                                     const BodyPartMap& map) {
-  MOTIONQ_ASSIGN_OR_RETURN(Rig rig, RigOf(skeleton));
-  MOTIONQ_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> rest, RestPositions(skeleton, rig));
-  RigFeatureLayout layout;
-  layout.channel_count = skeleton.channel_count();
-  MOTIONQ_ASSIGN_OR_RETURN(
-      std::vector<BodyPart> part_of,
-      PlaceJoints(
-          rig, map, "joint", "channels",
-          [&](int j, BodyPart part) { return BvhJointOf(skeleton, j, part); }, layout));
-  layout.root = BvhJointOf(skeleton, 0, BodyPart::kTorso);
-  const std::vector<BvhChannel>& root_channels = skeleton.joints[0].channels;
-  for (std::size_t c = 0; c < root_channels.size(); ++c) {
-    if (!IsRotation(root_channels[c])) {
-      layout.root_translation_column[AxisOf(root_channels[c])] = static_cast<int>(c);
-    }
-  }
-  const std::array<double, 3>& offset = skeleton.joints[0].offset;
-  layout.root_rest_position = Eigen::Vector3d(offset[0], offset[1], offset[2]);
-  MOTIONQ_RETURN_IF_ERROR(CheckParts(layout));
-  MOTIONQ_RETURN_IF_ERROR(MeasureRestPose(rig, rest, part_of, layout));
-  return layout;
+  return LayoutOf(
+      skeleton, map, "joint", "channels",
+      [&](int j, BodyPart part) { return BvhJointOf(skeleton, j, part); },
+      [&](RigFeatureLayout& layout) {
+        const std::vector<BvhChannel>& root_channels = skeleton.joints[0].channels;
+        for (std::size_t c = 0; c < root_channels.size(); ++c) {
+          if (!IsRotation(root_channels[c])) {
+            layout.root_translation_column[AxisOf(root_channels[c])] = static_cast<int>(c);
+          }
+        }
+        const std::array<double, 3>& offset = skeleton.joints[0].offset;
+        layout.root_rest_position = Eigen::Vector3d(offset[0], offset[1], offset[2]);
+      });
 }
 
 absl::StatusOr<RigFrames> RigFramesOf(const Motion& motion, const RigFeatureLayout& layout) {

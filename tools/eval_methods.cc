@@ -19,17 +19,30 @@ namespace {
 
 constexpr int kClusters = kSymbolCount;
 
-// predicted[i] = truth of the nearest other clip under `options`.
-absl::StatusOr<std::vector<int>> LeaveOneOut(std::vector<search::IndexedClipInfo> clips,
-                                             const std::vector<int>& truth,
-                                             const search::SearchOptions& options, int threads) {
-  MOTIONQ_ASSIGN_OR_RETURN(std::vector<std::int64_t> nearest,
-                           NearestOtherClips(std::move(clips), options, threads));
-  std::vector<int> predicted(nearest.size(), -1);
-  for (size_t i = 0; i < nearest.size(); ++i) {
-    if (nearest[i] >= 0) predicted[i] = truth[nearest[i]];
-  }
-  return predicted;
+// nearest[i] = id of the nearest other clip to clips[i] under `options`, -1 when none passes
+// the filter.
+absl::StatusOr<std::vector<std::int64_t>> NearestOtherClips(
+    std::vector<search::IndexedClipInfo> clips, const search::SearchOptions& options, int threads) {
+  std::vector<std::int64_t> ids;
+  for (const search::IndexedClipInfo& clip : clips) ids.push_back(clip.clip_id);
+  search::ClipIndex index;
+  index.Reset(1, std::move(clips));
+  std::vector<std::int64_t> nearest(ids.size(), -1);
+  std::vector<absl::Status> failures(ids.size());
+  ParallelFor(ids.size(), threads, [&](size_t i) {
+    const auto query = index.Find(ids[i]);
+    search::SearchOptions one = options;
+    one.k = 1;
+    one.exclude = ids[i];
+    auto hits = index.Search({query->histogram, query->features, query->symbols}, one);
+    if (!hits.ok()) {
+      failures[i] = hits.status();
+    } else if (!hits->empty()) {
+      nearest[i] = hits->front().clip->clip_id;
+    }
+  });
+  for (const absl::Status& failure : failures) MOTIONQ_RETURN_IF_ERROR(failure);
+  return nearest;
 }
 
 absl::StatusOr<std::vector<int>> NearestByHistogram(const std::vector<Histogram>& histograms,
@@ -43,7 +56,7 @@ absl::StatusOr<std::vector<int>> NearestByHistogram(const std::vector<Histogram>
   search::SearchOptions options;
   options.metric = metric;
   options.rerank = search::Rerank::kNone;
-  return LeaveOneOut(std::move(clips), truth, options, threads);
+  return NearestCategories(std::move(clips), truth, options, threads);
 }
 
 Histogram HistogramOfLabels(const std::vector<int>& labels) {
@@ -91,28 +104,17 @@ std::vector<int> Assign(const RowMatrixXd& centres, const RowMatrixXd& points) {
 
 }  // namespace
 
-absl::StatusOr<std::vector<std::int64_t>> NearestOtherClips(
-    std::vector<search::IndexedClipInfo> clips, const search::SearchOptions& options, int threads) {
-  std::vector<std::int64_t> ids;
-  for (const search::IndexedClipInfo& clip : clips) ids.push_back(clip.clip_id);
-  search::ClipIndex index;
-  index.Reset(1, std::move(clips));
-  std::vector<std::int64_t> nearest(ids.size(), -1);
-  std::vector<absl::Status> failures(ids.size());
-  ParallelFor(ids.size(), threads, [&](size_t i) {
-    const auto query = index.Find(ids[i]);
-    search::SearchOptions one = options;
-    one.k = 1;
-    one.exclude = ids[i];
-    auto hits = index.Search({query->histogram, query->features, query->symbols}, one);
-    if (!hits.ok()) {
-      failures[i] = hits.status();
-    } else if (!hits->empty()) {
-      nearest[i] = hits->front().clip->clip_id;
-    }
-  });
-  for (const absl::Status& failure : failures) MOTIONQ_RETURN_IF_ERROR(failure);
-  return nearest;
+absl::StatusOr<std::vector<int>> NearestCategories(std::vector<search::IndexedClipInfo> clips,
+                                                   const std::vector<int>& truth,
+                                                   const search::SearchOptions& options,
+                                                   int threads) {
+  MOTIONQ_ASSIGN_OR_RETURN(std::vector<std::int64_t> nearest,
+                           NearestOtherClips(std::move(clips), options, threads));
+  std::vector<int> predicted(nearest.size(), -1);
+  for (size_t i = 0; i < nearest.size(); ++i) {
+    if (nearest[i] >= 0) predicted[i] = truth[nearest[i]];
+  }
+  return predicted;
 }
 
 absl::StatusOr<std::vector<search::IndexedClipInfo>> IndexWithCodebook(
@@ -139,7 +141,7 @@ absl::StatusOr<std::vector<int>> Sgmmem(const std::vector<LoadedClip>& eval,
                                         const EvalSettings& settings, std::uint64_t seed) {
   MOTIONQ_ASSIGN_OR_RETURN(std::vector<search::IndexedClipInfo> clips,
                            IndexWithCodebook(eval, train, settings, seed));
-  return LeaveOneOut(std::move(clips), truth, settings.search, settings.threads);
+  return NearestCategories(std::move(clips), truth, settings.search, settings.threads);
 }
 
 absl::StatusOr<std::vector<int>> KMeans62(const std::vector<LoadedClip>& eval,

@@ -48,10 +48,12 @@ absl::StatusOr<std::vector<search::IndexedClipInfo>> IndexWithCodebook(
     const std::vector<LoadedClip>& eval, const std::vector<LoadedClip>& train,
     const EvalSettings& settings, std::uint64_t seed);
 
-// nearest[i] = id of the nearest clip to clips[i] among the others under `options`
-// (k and exclude are set per query), -1 when none passes the filter.
-absl::StatusOr<std::vector<std::int64_t>> NearestOtherClips(
-    std::vector<search::IndexedClipInfo> clips, const search::SearchOptions& options, int threads);
+// predicted[i] = truth[id] of the nearest clip to clips[i] among the others under `options`
+// (k and exclude are set per query; ids index `truth`), -1 when none passes the filter.
+absl::StatusOr<std::vector<int>> NearestCategories(std::vector<search::IndexedClipInfo> clips,
+                                                   const std::vector<int>& truth,
+                                                   const search::SearchOptions& options,
+                                                   int threads);
 
 }  // namespace motionq::tools
 

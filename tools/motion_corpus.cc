@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "tools/clip_list.h"
+#include "tools/clip_set.h"
+#include "util/status.h"
 
 namespace motionq::tools {
 namespace {
@@ -111,6 +115,19 @@ Motion AlteredRecording(const Motion& motion, const Skeleton& skeleton, int step
     }
   }
   return altered;
+}
+
+absl::StatusOr<std::vector<FeatureMatrix>> LoadSourceFeatures(const std::string& folder,
+                                                              const std::string& fallback_skeleton,
+                                                              const FeatureConfig& features) {
+  MOTIONQ_ASSIGN_OR_RETURN(const std::vector<ListedClip> listed,
+                           ListAmcFolder(folder, fallback_skeleton));
+  LoadOptions load;
+  load.features = features;
+  MOTIONQ_ASSIGN_OR_RETURN(std::vector<LoadedClip> loaded, LoadClips(folder, listed, load));
+  std::vector<FeatureMatrix> sources;
+  for (LoadedClip& clip : loaded) sources.push_back(std::move(clip.features));
+  return sources;
 }
 
 }  // namespace motionq::tools

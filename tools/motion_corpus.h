@@ -25,6 +25,7 @@
 #include "core/motion.h"
 #include "core/skeleton.h"
 #include "core/symbol.h"
+#include "core/window_features.h"
 
 namespace motionq::tools {
 
@@ -52,6 +53,13 @@ class MotionCorpus {
   std::mt19937_64 random_;
   std::int64_t made_ = 0;
 };
+
+// The raw window features of every ASF/AMC clip in `folder` (tools/clip_list.h's
+// ListAmcFolder: a clip whose subject has no skeleton there reads `fallback_skeleton`), the
+// sources of a MotionCorpus. Fails on the first unreadable clip, naming it.
+absl::StatusOr<std::vector<FeatureMatrix>> LoadSourceFeatures(const std::string& folder,
+                                                              const std::string& fallback_skeleton,
+                                                              const FeatureConfig& features);
 
 // Every `step`-th frame of `motion` (fps divided by step), with N(0, noise_degrees) added to
 // every rotation channel of `skeleton`'s layout.

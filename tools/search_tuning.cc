@@ -23,12 +23,10 @@ absl::StatusOr<double> PoolAccuracy(const std::vector<search::IndexedClipInfo>& 
                                     const search::SearchOptions& options, int threads) {
   std::vector<search::IndexedClipInfo> members;
   for (int i : pool) members.push_back(clips[i]);
-  MOTIONQ_ASSIGN_OR_RETURN(std::vector<std::int64_t> nearest,
-                           NearestOtherClips(std::move(members), options, threads));
+  MOTIONQ_ASSIGN_OR_RETURN(std::vector<int> predicted,
+                           NearestCategories(std::move(members), truth, options, threads));
   int right = 0;
-  for (size_t p = 0; p < pool.size(); ++p) {
-    if (nearest[p] >= 0 && truth[nearest[p]] == truth[pool[p]]) ++right;
-  }
+  for (size_t p = 0; p < pool.size(); ++p) right += predicted[p] == truth[pool[p]];
   return pool.empty() ? 0.0 : static_cast<double>(right) / static_cast<double>(pool.size());
 }
 
@@ -103,12 +101,9 @@ absl::StatusOr<TuningResult> TuneSearch(const std::vector<search::IndexedClipInf
   TuningResult result;
   std::vector<std::vector<int>> predictions;
   for (const SearchSetting& setting : all) {
-    MOTIONQ_ASSIGN_OR_RETURN(std::vector<std::int64_t> nearest,
-                             NearestOtherClips(clips, WithSetting(base, setting), options.threads));
-    std::vector<int> predicted(nearest.size(), -1);
-    for (size_t i = 0; i < nearest.size(); ++i) {
-      if (nearest[i] >= 0) predicted[i] = truth[nearest[i]];
-    }
+    MOTIONQ_ASSIGN_OR_RETURN(
+        std::vector<int> predicted,
+        NearestCategories(clips, truth, WithSetting(base, setting), options.threads));
     result.curve.push_back({setting, Score(categories, truth, predicted)});
     predictions.push_back(std::move(predicted));
   }
