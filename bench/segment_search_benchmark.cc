@@ -127,8 +127,8 @@ int Run(const Flags& flags) {
       bench::Percentile(cpu, 1.0), queries.size());
   std::printf(
       "  removed by the bounds: %.1f%% of clips (nearest-point bound), %.1f%% of the starts "
-      "left (reverse pass); DTW cells computed %.2f%% of the exhaustive search's (%.0f vs %.0f "
-      "per query)\n",
+      "left (blocks' nearest-point bound and reverse pass); DTW cells computed %.2f%% of the "
+      "exhaustive search's (%.0f vs %.0f per query)\n",
       100.0 * stats.clips_pruned / stats.clips, 100.0 * stats.starts_pruned / stats.starts,
       100.0 * stats.cells / stats.exhaustive_cells, stats.cells / n, stats.exhaustive_cells / n);
   std::printf("  the piece's own place among the matches (start within 0.25 s): %d of %zu\n", found,

@@ -24,5 +24,9 @@ motionq_library(search
 # such call remains.
 set_source_files_properties(internal/segment_summaries.cc PROPERTIES COMPILE_OPTIONS
   "-fno-math-errno;-Wno-psabi")
+# The segment search's costs must round as core/dtw.cc's (no FMA contraction); their loop
+# vectorises only without errno and under the dynamic cost model (it needs an alias check).
+set_source_files_properties(internal/subsequence_dtw.cc PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-ffp-contract=off;-fvect-cost-model=dynamic")
 set_source_files_properties(internal/batch_dtw.cc PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")

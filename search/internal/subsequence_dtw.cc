@@ -7,6 +7,7 @@
 #include <map>
 #include <queue>
 #include <tuple>
+#include <type_traits>
 
 #include "core/internal/semantic_cube.h"
 
@@ -17,65 +18,99 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // The nearest-point bound is a float sum: it prunes only when above the threshold by this much
 // (its rounding is far below).
 constexpr double kFloatMargin = 1e-4;
-// The reverse pass adds the same costs as a match's DTW in another order.
-constexpr double kSumMargin = 1e-9;
-// Windows per box of the nearest-point bound.
-constexpr int kBoxWindows = 32;
+// Windows per block of the nearest-point bounds.
+constexpr int kBlockWindows = 32;
 
 bool Prunes(double bound, double margin, double threshold) {
   return bound * (1 - margin) > threshold * (1 + margin);
 }
 
-// The local costs, computed as core/dtw.cc computes them, so that distances agree to the bit.
-float LocalCost(const FeaturePoint& a, const FeaturePoint& b) {
-  const float d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
-  return std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-}
+// The local costs are computed as core/dtw.cc computes them, so that distances agree to the
+// bit: for features in ClipMatcher::FillCosts, for symbols here.
 float LocalCost(Symbol a, Symbol b) {
   return static_cast<float>(motionq::internal::SymbolPartDistance(a, b));
 }
 
-// Lower bound of sum over query windows of the distance to the nearest window of `clip`.
-double NearestPointCost(std::span<const FeaturePoint> query, std::span<const FeaturePoint> clip) {
-  std::vector<FeaturePoint> lo, hi;
-  for (std::size_t first = 0; first < clip.size(); first += kBoxWindows) {
-    FeaturePoint box_lo = clip[first], box_hi = clip[first];
-    const std::size_t last = std::min(clip.size(), first + kBoxWindows);
-    for (std::size_t j = first + 1; j < last; ++j) {
-      for (int d = 0; d < 3; ++d) {
-        box_lo[d] = std::min(box_lo[d], clip[j][d]);
-        box_hi[d] = std::max(box_hi[d], clip[j][d]);
-      }
-    }
-    lo.push_back(box_lo);
-    hi.push_back(box_hi);
+// What each block of kBlockWindows consecutive clip windows holds, coarsely: the bounding box of
+// its features (coordinate-major, for vector code), or the symbols present. A point's distance
+// to a block is at most its local cost to any window of the block.
+struct FeatureBlocks {
+  std::vector<float> lo[3], hi[3];
+};
+struct SymbolBlocks {
+  std::vector<std::uint8_t> present;  // bit s: symbol s occurs
+};
+
+void Summarise(std::span<const FeaturePoint> clip, FeatureBlocks& blocks) {
+  const std::size_t count = (clip.size() + kBlockWindows - 1) / kBlockWindows;
+  for (int d = 0; d < 3; ++d) {
+    blocks.lo[d].assign(count, std::numeric_limits<float>::infinity());
+    blocks.hi[d].assign(count, -std::numeric_limits<float>::infinity());
   }
-  double sum = 0;
-  for (const FeaturePoint& point : query) {
-    float nearest = std::numeric_limits<float>::infinity();
-    for (std::size_t b = 0; b < lo.size(); ++b) {
-      float squared = 0;
-      for (int d = 0; d < 3; ++d) {
-        const float outside = std::max({lo[b][d] - point[d], point[d] - hi[b][d], 0.0f});
-        squared += outside * outside;
-      }
-      nearest = std::min(nearest, squared);
+  for (std::size_t j = 0; j < clip.size(); ++j) {
+    const std::size_t b = j / kBlockWindows;
+    for (int d = 0; d < 3; ++d) {
+      blocks.lo[d][b] = std::min(blocks.lo[d][b], clip[j][d]);
+      blocks.hi[d][b] = std::max(blocks.hi[d][b], clip[j][d]);
     }
-    sum += std::sqrt(nearest);
   }
-  return sum;
+}
+void Summarise(std::span<const Symbol> clip, SymbolBlocks& blocks) {
+  blocks.present.assign((clip.size() + kBlockWindows - 1) / kBlockWindows, 0);
+  for (std::size_t j = 0; j < clip.size(); ++j) {
+    blocks.present[j / kBlockWindows] |= 1u << static_cast<int>(clip[j]);
+  }
 }
 
-double NearestPointCost(std::span<const Symbol> query, std::span<const Symbol> clip) {
-  bool present[kSymbolCount] = {};
-  for (Symbol symbol : clip) present[static_cast<int>(symbol)] = true;
-  double sum = 0;
-  for (Symbol symbol : query) {
+void DistancesTo(const FeaturePoint& point, const FeatureBlocks& blocks, float* out) {
+  const std::size_t count = blocks.lo[0].size();
+  for (std::size_t b = 0; b < count; ++b) {
+    float squared = 0;
+    for (int d = 0; d < 3; ++d) {
+      const float outside =
+          std::max(std::max(blocks.lo[d][b] - point[d], point[d] - blocks.hi[d][b]), 0.0f);
+      squared += outside * outside;
+    }
+    out[b] = std::sqrt(squared);
+  }
+}
+void DistancesTo(Symbol point, const SymbolBlocks& blocks, float* out) {
+  for (std::size_t b = 0; b < blocks.present.size(); ++b) {
     float nearest = std::numeric_limits<float>::infinity();
     for (int s = 0; s < kSymbolCount; ++s) {
-      if (present[s]) nearest = std::min(nearest, LocalCost(symbol, static_cast<Symbol>(s)));
+      if (blocks.present[b] >> s & 1) {
+        nearest = std::min(nearest, LocalCost(point, static_cast<Symbol>(s)));
+      }
     }
-    sum += nearest;
+    out[b] = nearest;
+  }
+}
+
+template <typename Point>
+using BlocksOf = std::conditional_t<std::is_same_v<Point, Symbol>, SymbolBlocks, FeatureBlocks>;
+
+// distances[i * blocks + b]: query window i's distance to block b of `clip`; returns the number
+// of blocks.
+template <typename Point>
+int BlockDistances(std::span<const Point> query, std::span<const Point> clip,
+                   BlocksOf<Point>& summaries, std::vector<float>& distances) {
+  Summarise(clip, summaries);
+  const std::size_t blocks = (clip.size() + kBlockWindows - 1) / kBlockWindows;
+  distances.resize(query.size() * blocks);
+  for (std::size_t i = 0; i < query.size(); ++i) {
+    DistancesTo(query[i], summaries, distances.data() + i * blocks);
+  }
+  return static_cast<int>(blocks);
+}
+
+// Sum over query windows of the distance to the nearest block of blocks [first, last]: at most
+// the cost of any alignment of the query with windows of those blocks.
+double NearestBlockCost(const std::vector<float>& distances, int n, int blocks, int first,
+                        int last) {
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const float* row = distances.data() + static_cast<std::size_t>(i) * blocks;
+    sum += *std::min_element(row + first, row + last + 1);
   }
   return sum;
 }
@@ -139,27 +174,62 @@ class ClipMatcher {
         stats_(stats) {}
 
   // Offers the clip's greedy matches that can enter `top`.
-  void Match(const std::shared_ptr<const IndexedClipInfo>& clip, TopMatches& top) {
+  // `block_distances`: BlockDistances of the clip (unused when exhaustive).
+  void Match(const std::shared_ptr<const IndexedClipInfo>& clip,
+             const std::vector<float>& block_distances, TopMatches& top) {
     clip_ = SequenceOf<Point>(*clip);
     m_ = static_cast<int>(clip_.size());
     if (m_ < band_.min_length) return;
     const int starts = m_ - band_.min_length + 1;
     stats_.starts += starts;
     stats_.exhaustive_cells += ExhaustiveCells();
-    FillCosts();
-    if (pruning_ == Pruning::kBounds) ReversePass();
+    costs_.resize(static_cast<std::size_t>(n_) * m_);
+    to_go_.resize(static_cast<std::size_t>(n_) * (m_ + 1));
+    const double threshold = top.threshold();
+    const bool bounded = pruning_ == Pruning::kBounds && threshold < kInfinity;
+    pass_threshold_ = bounded ? threshold : kInfinity;
+    pass_slack_ = 1e-9 * threshold * (2.0 * n_ + 3.0 * band_.max_length);
+
+    // Blocks of starts whose matches cannot reach the k best are skipped whole: no costs, no
+    // pass. A match from block b lies within blocks b..b + reach.
+    const int blocks = (starts + kBlockWindows - 1) / kBlockWindows;
+    open_.assign(blocks, true);
+    if (bounded) {
+      const int clip_blocks = (m_ + kBlockWindows - 1) / kBlockWindows;
+      const int reach = (kBlockWindows + band_.max_length - 2) / kBlockWindows;
+      for (int b = 0; b < blocks; ++b) {
+        const double cost = NearestBlockCost(block_distances, n_, clip_blocks, b,
+                                             std::min(clip_blocks - 1, b + reach));
+        if (Prunes(cost / (n_ + band_.max_length), kFloatMargin, threshold)) {
+          open_[b] = false;
+          stats_.starts_pruned += std::min(starts, (b + 1) * kBlockWindows) - b * kBlockWindows;
+        }
+      }
+    }
 
     std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> heap;
-    for (int first = 0; first < starts; ++first) {
-      if (pruning_ == Pruning::kBounds) {
-        const int longest = std::min(band_.max_length, m_ - first);
-        if (Prunes(reverse_[first] / (n_ + longest), kSumMargin, top.threshold())) {
+    for (int b = 0; b < blocks;) {
+      if (!open_[b]) {
+        ++b;
+        continue;
+      }
+      int e = b;
+      while (e + 1 < blocks && open_[e + 1]) ++e;
+      // Starts of blocks b..e and every window their matches may use.
+      const int first_start = b * kBlockWindows;
+      const int last_start = std::min(starts, (e + 1) * kBlockWindows) - 1;
+      const int column_end = std::min(m_, last_start + band_.max_length);
+      FillCosts(first_start, column_end);
+      if (bounded) ReversePass(first_start, column_end);
+      for (int first = first_start; first <= last_start; ++first) {
+        if (bounded && PassPrunes(ToGo(0)[first])) {
           ++stats_.starts_pruned;
           continue;
         }
+        const Candidate best = Follow(first, m_ - 1, top.threshold());
+        if (std::get<0>(best) < kInfinity) heap.push(best);
       }
-      const Candidate best = Follow(first, m_ - 1, top.threshold());
-      if (std::get<0>(best) < kInfinity) heap.push(best);
+      b = e + 1;
     }
 
     std::map<int, int> chosen;  // first -> last window of the matches taken
@@ -206,31 +276,74 @@ class ClipMatcher {
     return cells;
   }
 
-  void FillCosts() {
-    costs_.resize(static_cast<std::size_t>(n_) * m_);
-    for (int i = 0; i < n_; ++i) {
-      float* row = costs_.data() + static_cast<std::size_t>(i) * m_;
-      const Point& point = query_[i];
-      for (int j = 0; j < m_; ++j) row[j] = LocalCost(point, clip_[j]);
+  // Local costs of every query window against clip windows [first, end).
+  void FillCosts(int first, int end) {
+    if constexpr (std::is_same_v<Point, FeaturePoint>) {
+      // Coordinate-major, so that the loop below runs on vectors.
+      for (int d = 0; d < 3; ++d) columns_[d].resize(m_);
+      for (int j = first; j < end; ++j) {
+        for (int d = 0; d < 3; ++d) columns_[d][j] = clip_[j][d];
+      }
+      const float* __restrict x0 = columns_[0].data();
+      const float* __restrict x1 = columns_[1].data();
+      const float* __restrict x2 = columns_[2].data();
+      for (int i = 0; i < n_; ++i) {
+        float* __restrict row = costs_.data() + static_cast<std::size_t>(i) * m_;
+        const float a0 = query_[i][0], a1 = query_[i][1], a2 = query_[i][2];
+        for (int j = first; j < end; ++j) {
+          const float d0 = a0 - x0[j], d1 = a1 - x1[j], d2 = a2 - x2[j];
+          row[j] = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+        }
+      }
+    } else {
+      for (int i = 0; i < n_; ++i) {
+        float* row = costs_.data() + static_cast<std::size_t>(i) * m_;
+        for (int j = first; j < end; ++j) row[j] = LocalCost(query_[i], clip_[j]);
+      }
     }
   }
   float Cost(int i, int j) const { return costs_[static_cast<std::size_t>(i) * m_ + j]; }
 
-  // reverse_[j]: the cheapest alignment of the whole query with any range starting at window
-  // j, with no band and no length bound: a lower bound of the cost of every match from j.
-  void ReversePass() {
-    reverse_.assign(m_ + 1, kInfinity);
-    below_.assign(m_ + 1, kInfinity);
-    for (int j = 0; j < m_; ++j) below_[j] = Cost(n_ - 1, j);
-    for (int i = n_ - 2; i >= 0; --i) {
-      double right = kInfinity;
-      for (int j = m_ - 1; j >= 0; --j) {
-        right = Cost(i, j) + std::min({below_[j], below_[j + 1], right});
-        reverse_[j] = right;
-      }
-      std::swap(reverse_, below_);
+  // The reverse pass over clip windows [first, end), as in the header: to_go_[i][j] is the
+  // least sum, over any alignment of query windows i.. with clip windows j..end-1 that ends
+  // anywhere, of its costs minus pass_threshold_ per column it advances. No band, no length
+  // bound: a match from j (inside the range) at distance <= pass_threshold_ needs to_go_[0][j]
+  // <= pass_threshold_ (n + 1).
+  void ReversePass(int first, int end) {
+    const std::size_t stride = static_cast<std::size_t>(m_) + 1;
+    const double step = pass_threshold_;
+    double* last = to_go_.data() + (n_ - 1) * stride;
+    last[end] = kInfinity;
+    double right = kInfinity;
+    for (int j = end - 1; j >= first; --j) {
+      right = Cost(n_ - 1, j) + std::min(0.0, right - step);
+      last[j] = right;
     }
-    std::swap(reverse_, below_);
+    // Each row's cells form one chain of dependent operations from right to left; kWave rows run
+    // together, row i - r lagging r columns behind row i, so that their chains overlap.
+    constexpr int kWave = 4;
+    for (int top = n_ - 2; top >= 0; top -= kWave) {
+      const int rows = std::min(kWave, top + 1);
+      double right_of[kWave];
+      for (int r = 0; r < rows; ++r) {
+        to_go_[(top - r) * stride + end] = kInfinity;
+        right_of[r] = kInfinity;
+      }
+      for (int t = end - 1; t >= first - (rows - 1); --t) {
+        for (int r = 0; r < rows; ++r) {
+          const int j = t + r;
+          if (j < first || j >= end) continue;
+          const int i = top - r;
+          const double* below = to_go_.data() + (i + 1) * stride;
+          right_of[r] = Cost(i, j) + std::min({below[j], below[j + 1] - step, right_of[r] - step});
+          to_go_[i * stride + j] = right_of[r];
+        }
+      }
+    }
+  }
+  bool PassPrunes(double value) const { return value > pass_threshold_ * (n_ + 1) + pass_slack_; }
+  const double* ToGo(int i) const {
+    return to_go_.data() + static_cast<std::size_t>(i) * (static_cast<std::size_t>(m_) + 1);
   }
 
   // The best match from window `first` ending at or before `last_window`, or +infinity when
@@ -265,6 +378,9 @@ class ClipMatcher {
       }
       stats_.cells += row_hi - row_lo + 1;
       if (row_min / abandon_scale > abandon) return none;
+      if (pass_threshold_ < kInfinity && i + 1 < n_ && Unreachable(i, first, row_lo, row_hi)) {
+        return none;
+      }
       std::swap(previous_, current_);
       stale_lo = previous_lo;
       stale_hi = previous_hi;
@@ -281,6 +397,19 @@ class ClipMatcher {
     return best;
   }
 
+  // Whether no cell of row i (offsets row_lo..row_hi of `current_`) can complete to a match at
+  // or below the pass's threshold, by the pass's cost to go.
+  bool Unreachable(int i, int first, int row_lo, int row_hi) const {
+    const double* below = ToGo(i + 1) + first;
+    const double step = pass_threshold_;
+    double best = kInfinity;
+    for (int j = row_lo; j <= row_hi; ++j) {
+      const double through = current_[j + 1] - step * j + std::min(below[j], below[j + 1] - step);
+      best = std::min(best, through);
+    }
+    return PassPrunes(best);
+  }
+
   const std::span<const Point> query_;
   const int n_;
   const SubsequenceBand& band_;
@@ -289,8 +418,12 @@ class ClipMatcher {
   int matches_per_clip_ = kDefaultMatchesPerClip;
   std::span<const Point> clip_;
   int m_ = 0;
-  std::vector<float> costs_;             // [query window][clip window]
-  std::vector<double> reverse_, below_;  // reverse pass rows, index m_ = +infinity
+  std::vector<float> columns_[3];      // the clip's features, coordinate-major
+  std::vector<float> costs_;           // [query window][clip window]
+  std::vector<bool> open_;             // per block of starts: not skipped
+  std::vector<double> to_go_;          // the reverse pass: [query window][clip window 0..m_]
+  double pass_threshold_ = kInfinity;  // +infinity: no pass for this clip
+  double pass_slack_ = 0;
   std::vector<double> previous_, current_;
 };
 
@@ -304,6 +437,8 @@ std::vector<SegmentMatch> Search(std::span<const Point> query,
                                                    options.max_length_ratio, options.band_fraction);
   // (bound, index into clips): visited from the lowest bound up.
   std::vector<std::pair<double, std::size_t>> order;
+  std::vector<std::vector<float>> block_distances(clips.size());
+  BlocksOf<Point> summaries;
   for (std::size_t c = 0; c < clips.size(); ++c) {
     const IndexedClipInfo& clip = *clips[c];
     const std::span<const Point> sequence = SequenceOf<Point>(clip);
@@ -312,7 +447,8 @@ std::vector<SegmentMatch> Search(std::span<const Point> query,
     double bound = 0;
     if (pruning == Pruning::kBounds) {
       const int longest = std::min<int>(band.max_length, static_cast<int>(sequence.size()));
-      bound = NearestPointCost(query, sequence) / (n + longest);
+      const int blocks = BlockDistances(query, sequence, summaries, block_distances[c]);
+      bound = NearestBlockCost(block_distances[c], n, blocks, 0, blocks - 1) / (n + longest);
     }
     order.emplace_back(bound, c);
   }
@@ -328,7 +464,7 @@ std::vector<SegmentMatch> Search(std::span<const Point> query,
       stats.clips_pruned += static_cast<std::int64_t>(order.size() - at);
       break;
     }
-    matcher.Match(clips[order[at].second], top);
+    matcher.Match(clips[order[at].second], block_distances[order[at].second], top);
   }
   return top.Take();
 }
