@@ -3,6 +3,7 @@
 motionq_library(engine
   SRCS
     internal/amc_encoding_thread.cc
+    internal/segment_times.cc
     motion_engine.cc
   DEPS
     motionq::core

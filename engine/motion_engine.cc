@@ -13,6 +13,7 @@
 #include "core/codebook_file.h"
 #include "core/rig_mapping.h"
 #include "core/window_features.h"
+#include "engine/internal/segment_times.h"
 #include "util/status.h"
 
 namespace motionq::engine {
@@ -52,8 +53,11 @@ namespace {
 IndexedClipInfo InfoOf(std::int64_t clip_id, storage::ClipMetadata metadata,
                        const Histogram& histogram, std::vector<FeaturePoint> normalised_features,
                        std::vector<Symbol> symbols) {
-  return {std::move(static_cast<ClipLabels&>(metadata)), clip_id, histogram,
-          std::move(normalised_features), std::move(symbols)};
+  IndexedClipInfo info{std::move(static_cast<ClipLabels&>(metadata)), clip_id, histogram,
+                       std::move(normalised_features), std::move(symbols)};
+  info.fps = metadata.fps;
+  info.frame_count = metadata.frame_count;
+  return info;
 }
 
 std::int64_t FileSizeOrZero(const std::string& path) {
@@ -571,6 +575,76 @@ absl::StatusOr<SearchResult> MotionEngine::Search(const search::SearchQuery& que
   result.codebook_version = codebook_version;
   result.query_histogram = query.histogram;
   MOTIONQ_ASSIGN_OR_RETURN(result.hits, index_.Search(query, options));
+  return result;
+}
+
+absl::StatusOr<SegmentResult> MotionEngine::FindSegments(
+    std::int64_t clip_id, const SegmentQueryRange& range,
+    const search::SegmentSearchOptions& options) {
+  const std::shared_ptr<const IndexedClipInfo> query = index_.Find(clip_id);
+  if (!query) return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
+  const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
+  MOTIONQ_ASSIGN_OR_RETURN(
+      const internal::ClipTiming timing,
+      internal::TimingOf(query->fps, query->frame_count, codebook->codebook.features()));
+  const int windows = static_cast<int>(std::max(query->features.size(), query->symbols.size()));
+  MOTIONQ_ASSIGN_OR_RETURN(
+      const internal::WindowRange part,
+      internal::WindowsInRange(timing, windows, range.from_seconds, range.to_seconds, clip_id));
+  const auto part_of = [&part](const auto& sequence) {
+    using Point = typename std::decay_t<decltype(sequence)>::value_type;
+    if (sequence.empty()) return std::span<const Point>();
+    return std::span<const Point>(sequence).subspan(part.first, part.last - part.first + 1);
+  };
+  search::SearchQuery search_query;
+  search_query.features = part_of(query->features);
+  search_query.symbols = part_of(query->symbols);
+  MOTIONQ_ASSIGN_OR_RETURN(SegmentResult result, Segments(search_query, options, *codebook));
+  const internal::FrameRange frames = internal::FramesOfWindows(timing, part.first, part.last);
+  result.query_seconds = frames.end_seconds - frames.start_seconds;
+  return result;
+}
+
+absl::StatusOr<SegmentResult> MotionEngine::FindSegmentsByExample(
+    const AssembledClip& example, const search::SegmentSearchOptions& options) {
+  const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
+  const std::vector<FeaturePoint> normalised =
+      search::ToFeaturePoints(codebook->codebook.Normalise(example.features));
+  const QuantizedClip quantized = codebook->version == example.codebook->version
+                                      ? example.quantized
+                                      : QuantizeFeatures(codebook->codebook, example.features);
+  MOTIONQ_ASSIGN_OR_RETURN(
+      SegmentResult result,
+      Segments({quantized.histogram, normalised, quantized.symbols}, options, *codebook));
+  MOTIONQ_ASSIGN_OR_RETURN(
+      const internal::ClipTiming timing,
+      internal::TimingOf(example.fps, example.frame_count, example.codebook->codebook.features()));
+  const internal::FrameRange frames =
+      internal::FramesOfWindows(timing, 0, static_cast<int>(example.features.rows()) - 1);
+  result.query_seconds = frames.end_seconds - frames.start_seconds;
+  return result;
+}
+
+absl::StatusOr<SegmentResult> MotionEngine::Segments(const search::SearchQuery& query,
+                                                     const search::SegmentSearchOptions& options,
+                                                     const ActiveCodebook& codebook) {
+  if (options.clip_id && !index_.Find(*options.clip_id)) {
+    return absl::NotFoundError(absl::StrCat("clip ", *options.clip_id, " not found"));
+  }
+  SegmentResult result;
+  result.codebook_version = index_.codebook_version();
+  MOTIONQ_ASSIGN_OR_RETURN(std::vector<search::SegmentMatch> matches,
+                           index_.FindSegments(query, options));
+  result.matches.reserve(matches.size());
+  for (search::SegmentMatch& match : matches) {
+    MOTIONQ_ASSIGN_OR_RETURN(
+        const internal::ClipTiming timing,
+        internal::TimingOf(match.clip->fps, match.clip->frame_count, codebook.codebook.features()));
+    const internal::FrameRange frames =
+        internal::FramesOfWindows(timing, match.first_window, match.last_window);
+    result.matches.push_back({std::move(match), frames.first_frame, frames.last_frame,
+                              frames.start_seconds, frames.end_seconds});
+  }
   return result;
 }
 

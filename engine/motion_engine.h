@@ -50,6 +50,7 @@
 #include "engine/internal/amc_encoding_thread.h"
 #include "search/clip_index.h"
 #include "search/query.h"
+#include "search/subsequence_search.h"
 #include "storage/database_snapshot.h"
 #include "storage/motion_store.h"
 #include "storage/raw_amc_reader.h"
@@ -182,6 +183,28 @@ struct SearchResult {
   std::vector<search::SearchHit> hits;
 };
 
+// The part of a stored clip a segment search uses as its query; unset bounds mean the clip's
+// start and end.
+struct SegmentQueryRange {
+  std::optional<double> from_seconds;
+  std::optional<double> to_seconds;
+};
+
+// A segment match placed in its clip's frames and seconds.
+struct FoundSegment {
+  search::SegmentMatch match;
+  std::int64_t first_frame = 0;
+  std::int64_t last_frame = 0;  // inclusive
+  double start_seconds = 0;
+  double end_seconds = 0;
+};
+
+struct SegmentResult {
+  std::int64_t codebook_version = 0;
+  double query_seconds = 0;  // the query windows' span
+  std::vector<FoundSegment> matches;
+};
+
 struct TrainParams {
   storage::ClipFilter filter;  // which clips train; all are re-quantized
   std::uint64_t seed = 0;      // 0 = library default
@@ -270,6 +293,14 @@ class MotionEngine {
   absl::StatusOr<SearchResult> SearchByExample(const AssembledClip& example,
                                                const SearchParams& params);
 
+  // Segment search (search/subsequence_search.h) with a stored clip's windows in `range` as the
+  // query. NOT_FOUND for an unknown clip (the query's or options.clip_id); INVALID_ARGUMENT for a
+  // bad range (the message names the bound) or options.
+  absl::StatusOr<SegmentResult> FindSegments(std::int64_t clip_id, const SegmentQueryRange& range,
+                                             const search::SegmentSearchOptions& options);
+  absl::StatusOr<SegmentResult> FindSegmentsByExample(const AssembledClip& example,
+                                                      const search::SegmentSearchOptions& options);
+
   absl::StatusOr<TrainResult> TrainCodebook(const TrainParams& params);
   absl::StatusOr<EngineStats> GetStats();
 
@@ -314,6 +345,10 @@ class MotionEngine {
   absl::StatusOr<SearchResult> Search(const search::SearchQuery& query,
                                       std::optional<std::int64_t> exclude,
                                       const SearchParams& params, std::int64_t codebook_version);
+
+  absl::StatusOr<SegmentResult> Segments(const search::SearchQuery& query,
+                                         const search::SegmentSearchOptions& options,
+                                         const ActiveCodebook& codebook);
 
   const EngineOptions options_;
   std::unique_ptr<storage::MotionStore> store_;

@@ -184,7 +184,9 @@ absl::StatusOr<std::vector<SegmentMatch>> ClipIndex::FindSegments(
     const SearchQuery& query, const SegmentSearchOptions& options,
     SegmentSearchStats* stats) const {
   std::vector<std::shared_ptr<const IndexedClipInfo>> clips;
-  {
+  if (options.clip_id) {
+    if (std::shared_ptr<const IndexedClipInfo> clip = Find(*options.clip_id)) clips.push_back(clip);
+  } else {
     std::shared_lock lock = ReaderLock();
     clips.reserve(clips_.size());
     for (const auto& [id, clip] : clips_) clips.push_back(clip);

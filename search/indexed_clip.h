@@ -26,6 +26,9 @@ struct IndexedClipInfo : ClipLabels {
   std::vector<FeaturePoint> features;
   // One symbol per window under the index's codebook; empty when not known.
   std::vector<Symbol> symbols;
+  // Frame rate and frames, where segment matches are placed in time; 0 when not known.
+  double fps = 0;
+  std::int64_t frame_count = 0;
 };
 
 // Converts normalised double-precision features to the index's form.

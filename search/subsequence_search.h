@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -63,6 +64,8 @@ struct SegmentSearchOptions {
   double band_fraction = kDefaultBand;                            // [0, 1]
   double max_distance = std::numeric_limits<double>::infinity();  // matches above are dropped
   IndexFilter filter;
+  // When set, only this clip is searched (counting a motion's repetitions in it).
+  std::optional<std::int64_t> clip_id;
 };
 
 struct SegmentMatch {

@@ -13,6 +13,8 @@ constexpr CallPolicy kCallPolicies[] = {
     {"/motionq.v1.IngestService/GetSkeleton", Role::kRead, false},
     {"/motionq.v1.QueryService/SearchById", Role::kRead, false},
     {"/motionq.v1.QueryService/SearchByExample", Role::kRead, true},
+    {"/motionq.v1.QueryService/FindSegments", Role::kRead, false},
+    {"/motionq.v1.QueryService/FindSegmentsByExample", Role::kRead, true},
     {"/motionq.v1.AdminService/TrainCodebook", Role::kWrite, false},
     {"/motionq.v1.AdminService/GetStats", Role::kWrite, false},
     {"/motionq.v1.AdminService/Backup", Role::kWrite, false},

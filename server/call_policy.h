@@ -3,8 +3,8 @@
 // UploadAdmission. The service front ends (server/guarded_services.h) look every call up here;
 // tests/server/auth_test.cc checks that the table names every method of the three services.
 //
-//   read:  QueryService (SearchById, SearchByExample), IngestService.GetClip, .ListClips,
-//          .ExportClip, .GetSkeleton
+//   read:  QueryService (all: SearchById, SearchByExample, FindSegments,
+//          FindSegmentsByExample), IngestService.GetClip, .ListClips, .ExportClip, .GetSkeleton
 //   write: IngestService.RegisterSkeleton, .UploadClip, .DeleteClip, AdminService (all, Backup
 //          included: a backup is the whole database, stats describe it)
 //

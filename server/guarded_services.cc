@@ -114,6 +114,20 @@ grpc::Status GuardedQueryService::SearchByExample(
                  [&] { return inner_.SearchByExample(context, stream, response); });
 }
 
+grpc::Status GuardedQueryService::FindSegments(grpc::ServerContext* context,
+                                               const v1::FindSegmentsRequest* request,
+                                               v1::FindSegmentsResponse* response) {
+  return Guarded(context, guards_, "/motionq.v1.QueryService/FindSegments",
+                 [&] { return inner_.FindSegments(context, request, response); });
+}
+
+grpc::Status GuardedQueryService::FindSegmentsByExample(
+    grpc::ServerContext* context, grpc::ServerReader<v1::FindSegmentsByExampleRequest>* stream,
+    v1::FindSegmentsResponse* response) {
+  return Guarded(context, guards_, "/motionq.v1.QueryService/FindSegmentsByExample",
+                 [&] { return inner_.FindSegmentsByExample(context, stream, response); });
+}
+
 grpc::Status GuardedAdminService::TrainCodebook(grpc::ServerContext* context,
                                                 const v1::TrainCodebookRequest* request,
                                                 v1::TrainCodebookResponse* response) {

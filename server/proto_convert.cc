@@ -172,6 +172,78 @@ absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptio
   return params;
 }
 
+absl::StatusOr<search::SegmentSearchOptions> SegmentOptionsFromProto(
+    const v1::SegmentOptions& options) {
+  search::SegmentSearchOptions segments;
+  const auto count = [](std::uint32_t value) {
+    return value == 0 ? kDefaultTopK
+                      : static_cast<int>(std::min<std::uint32_t>(value, search::kMaxK));
+  };
+  segments.k = count(options.top_k());
+  segments.matches_per_clip = count(options.matches_per_clip());
+  switch (options.sequence()) {
+    case v1::SEGMENT_SEQUENCE_UNSPECIFIED:
+    case v1::SEGMENT_SEQUENCE_FEATURES:
+      segments.sequence = search::SegmentSequence::kFeatures;
+      break;
+    case v1::SEGMENT_SEQUENCE_SYMBOLS:
+      segments.sequence = search::SegmentSequence::kSymbols;
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown segment sequence ", static_cast<int>(options.sequence())));
+  }
+  if (options.min_length() != 0) {
+    if (!(options.min_length() > 0 && options.min_length() <= 1)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "min_length must be in (0, 1], or 0 for the default, not ", options.min_length()));
+    }
+    segments.min_length_ratio = options.min_length();
+  }
+  if (options.max_length() != 0) {
+    if (!(options.max_length() >= 1 && options.max_length() <= search::kMaxLengthRatioLimit)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("max_length must be in [1, ", search::kMaxLengthRatioLimit,
+                       "], or 0 for the default, not ", options.max_length()));
+    }
+    segments.max_length_ratio = options.max_length();
+  }
+  if (options.band() != 0) {
+    if (!(options.band() > 0 && options.band() <= 1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("band must be in (0, 1], or 0 for the default, not ", options.band()));
+    }
+    segments.band_fraction = options.band();
+  }
+  if (options.has_max_distance()) {
+    if (!(options.max_distance() >= 0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("max_distance must be at least 0, not ", options.max_distance()));
+    }
+    segments.max_distance = options.max_distance();
+  }
+  segments.filter = IndexFilterFromProto(options.filter());
+  if (options.within_clip_id() != 0) segments.clip_id = options.within_clip_id();
+  return segments;
+}
+
+void ToProto(const engine::SegmentResult& result, v1::FindSegmentsResponse* proto) {
+  proto->set_codebook_version(result.codebook_version);
+  proto->set_query_seconds(result.query_seconds);
+  proto->mutable_matches()->Reserve(static_cast<int>(result.matches.size()));
+  for (const engine::FoundSegment& found : result.matches) {
+    v1::SegmentMatch* match = proto->add_matches();
+    match->set_clip_id(found.match.clip->clip_id);
+    match->set_name(found.match.clip->name);
+    match->set_label(found.match.clip->label);
+    match->set_start_seconds(found.start_seconds);
+    match->set_end_seconds(found.end_seconds);
+    match->set_start_frame(found.first_frame);
+    match->set_end_frame(found.last_frame);
+    match->set_distance(found.match.distance);
+  }
+}
+
 std::string PageTokenOf(std::int64_t after_id) {
   return after_id == 0 ? std::string() : absl::StrCat(after_id);
 }

@@ -40,6 +40,12 @@ v1::Rerank RerankToProto(search::Rerank rerank);
 // Defaults and caps applied: top_k 0 -> 10, at most 1000.
 absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptions& options);
 
+// Defaults and caps applied: top_k and matches_per_clip 0 -> 10, at most 1000; zero ratios and
+// band -> the library defaults. INVALID_ARGUMENT naming the field for a value out of range.
+absl::StatusOr<search::SegmentSearchOptions> SegmentOptionsFromProto(
+    const v1::SegmentOptions& options);
+void ToProto(const engine::SegmentResult& result, v1::FindSegmentsResponse* proto);
+
 // Page tokens are the decimal id of the last clip of the previous page; "" is the start.
 std::string PageTokenOf(std::int64_t after_id);
 absl::StatusOr<std::int64_t> AfterIdOfPageToken(const std::string& token);

@@ -4,7 +4,8 @@
 // thread that read the request, as the health check does, instead of being handed to a thread
 // of the sync pool (a wake-up per call). It holds that thread for the search: tens of
 // microseconds for a usual top_k. SearchByExample reads a client stream and quantizes it, so it
-// keeps the sync pool.
+// keeps the sync pool. FindSegments scans every stored window (milliseconds), so it keeps the
+// sync pool too.
 //
 // Thread safety: as IngestServiceImpl. The engine must outlive the service.
 #ifndef MOTIONQ_SERVER_QUERY_SERVICE_H_
@@ -28,6 +29,11 @@ class QueryServiceImpl final : public QueryServiceBase {
   grpc::Status SearchByExample(grpc::ServerContext* context,
                                grpc::ServerReader<v1::SearchByExampleRequest>* stream,
                                v1::SearchResponse* response) override;
+  grpc::Status FindSegments(grpc::ServerContext* context, const v1::FindSegmentsRequest* request,
+                            v1::FindSegmentsResponse* response) override;
+  grpc::Status FindSegmentsByExample(grpc::ServerContext* context,
+                                     grpc::ServerReader<v1::FindSegmentsByExampleRequest>* stream,
+                                     v1::FindSegmentsResponse* response) override;
 
  private:
   engine::MotionEngine& engine_;

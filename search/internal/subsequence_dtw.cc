@@ -443,6 +443,7 @@ std::vector<SegmentMatch> Search(std::span<const Point> query,
     const IndexedClipInfo& clip = *clips[c];
     const std::span<const Point> sequence = SequenceOf<Point>(clip);
     if (sequence.empty() || !options.filter.Matches(clip)) continue;
+    if (options.clip_id && clip.clip_id != *options.clip_id) continue;
     ++stats.clips;
     double bound = 0;
     if (pruning == Pruning::kBounds) {

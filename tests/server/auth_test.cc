@@ -173,7 +173,7 @@ TEST_F(AuthServerTest, TheCallPolicyTableNamesEveryMethodOnce) {
 
 TEST_F(AuthServerTest, EveryMethodRefusesMissingOrUnknownTokens) {
   const std::vector<std::string> methods = AllMethods();
-  ASSERT_EQ(methods.size(), 12u);
+  ASSERT_EQ(methods.size(), 14u);
   for (const std::string& method : methods) {
     grpc::Status status = testing::RawCall(channel_, method, "");
     EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAUTHENTICATED) << method;
@@ -227,6 +227,10 @@ TEST_F(AuthServerTest, ReadTokenReadsButCannotWrite) {
                             get.SerializeAsString(), kReadToken);
   EXPECT_NE(status.error_code(), grpc::StatusCode::UNAUTHENTICATED);
   EXPECT_NE(status.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  // Segment search is reading: NOT_FOUND for the unknown clip.
+  status = testing::RawCall(channel_, "/motionq.v1.QueryService/FindSegments",
+                            get.SerializeAsString(), kReadToken);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND) << status.error_message();
   // Getting stored data back is reading too.
   status = testing::RawCall(channel_, "/motionq.v1.IngestService/ExportClip",
                             get.SerializeAsString(), kReadToken);

@@ -87,6 +87,13 @@ grpc::Status SearchByExample(v1::QueryService::Stub& stub, const v1::ExampleMeta
                                                 metadata, amc, response, chunk_bytes);
 }
 
+grpc::Status FindSegmentsByExample(v1::QueryService::Stub& stub,
+                                   const v1::SegmentExampleMetadata& metadata, std::string_view amc,
+                                   v1::FindSegmentsResponse* response, std::size_t chunk_bytes) {
+  return StreamClip<v1::FindSegmentsByExampleRequest>(
+      stub, &v1::QueryService::Stub::FindSegmentsByExample, metadata, amc, response, chunk_bytes);
+}
+
 grpc::Status ExportClip(v1::IngestService::Stub& stub, const v1::ExportClipRequest& request,
                         v1::ExportedClip* header, std::string* bytes, int* chunks) {
   grpc::ClientContext context;

@@ -81,6 +81,11 @@ grpc::Status SearchByExample(v1::QueryService::Stub& stub, const v1::ExampleMeta
                              std::string_view amc, v1::SearchResponse* response,
                              std::size_t chunk_bytes = 16 * 1024);
 
+grpc::Status FindSegmentsByExample(v1::QueryService::Stub& stub,
+                                   const v1::SegmentExampleMetadata& metadata, std::string_view amc,
+                                   v1::FindSegmentsResponse* response,
+                                   std::size_t chunk_bytes = 16 * 1024);
+
 // Reads a whole ExportClip stream: its header, the bytes of its chunks and their count.
 grpc::Status ExportClip(v1::IngestService::Stub& stub, const v1::ExportClipRequest& request,
                         v1::ExportedClip* header, std::string* bytes, int* chunks = nullptr);
