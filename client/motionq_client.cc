@@ -209,6 +209,30 @@ absl::StatusOr<v1::SearchResponse> Client::SearchByExample(const v1::ExampleMeta
   return ResponseOr(std::move(status), std::move(response));
 }
 
+absl::StatusOr<v1::FindSegmentsResponse> Client::FindSegments(
+    const v1::FindSegmentsRequest& request) {
+  v1::FindSegmentsResponse response;
+  absl::Status status = CallWithRetries(options_, /*retryable=*/true, [&](auto& context) {
+    return ToAbslStatus(query_->FindSegments(&context, request, &response));
+  });
+  return ResponseOr(std::move(status), std::move(response));
+}
+
+absl::StatusOr<v1::FindSegmentsResponse> Client::FindSegmentsByExample(
+    const v1::SegmentExampleMetadata& metadata, const std::string& amc_path) {
+  v1::FindSegmentsByExampleRequest first;
+  *first.mutable_metadata() = metadata;
+  v1::FindSegmentsResponse response;
+  absl::Status status = CallWithRetries(options_, /*retryable=*/true, [&](auto& context) {
+    response.Clear();
+    auto open = [this](grpc::ClientContext* c, v1::FindSegmentsResponse* r) {
+      return query_->FindSegmentsByExample(c, r);
+    };
+    return StreamFile(context, open, first, amc_path, options_.chunk_bytes, &response);
+  });
+  return ResponseOr(std::move(status), std::move(response));
+}
+
 absl::StatusOr<v1::TrainCodebookResponse> Client::TrainCodebook(
     const v1::TrainCodebookRequest& request) {
   v1::TrainCodebookResponse response;

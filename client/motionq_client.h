@@ -62,6 +62,11 @@ class Client {
   absl::StatusOr<v1::SearchResponse> SearchByExample(const v1::ExampleMetadata& metadata,
                                                      const std::string& amc_path);
 
+  absl::StatusOr<v1::FindSegmentsResponse> FindSegments(const v1::FindSegmentsRequest& request);
+  // Streams `metadata`, then the bytes of the file at `amc_path`; nothing is stored.
+  absl::StatusOr<v1::FindSegmentsResponse> FindSegmentsByExample(
+      const v1::SegmentExampleMetadata& metadata, const std::string& amc_path);
+
   absl::StatusOr<v1::TrainCodebookResponse> TrainCodebook(const v1::TrainCodebookRequest& request);
   absl::StatusOr<v1::GetStatsResponse> GetStats();
 

@@ -143,12 +143,10 @@ std::string XmlEscape(absl::string_view text) {
   return out;
 }
 
-std::string RenderClipSvg(const ClipPlot& clip) {
-  constexpr double kWidth = 960, kHeight = 560, kLeft = 70, kRight = 30;
-  constexpr double kPlotWidth = kWidth - kLeft - kRight;
-  constexpr double kTimelineTop = 104, kTimelineHeight = 56;
-  constexpr double kHistogramTop = 300, kHistogramHeight = 200;
-
+// The clip's symbol timeline in the box (left, top, width, height), its marks over it, and a
+// time axis below it; returns the axis' y.
+static double Timeline(std::string& svg, const ClipPlot& clip, double left, double top,
+                       double width, double height) {
   const double fps = clip.fps > 0 ? clip.fps : 120;
   const double duration = clip.frame_count / fps;
   uint64_t window_count = 0;
@@ -161,7 +159,59 @@ std::string RenderClipSvg(const ClipPlot& clip) {
   // Window i is drawn over its stride-wide slot centred on the window's centre.
   const double first_start = (window - stride) / 2;
   const double axis_end = std::max({duration, first_start + window_count * stride, 1e-9});
-  const auto time_x = [&](double t) { return kLeft + kPlotWidth * t / axis_end; };
+  const auto time_x = [&](double t) { return left + width * t / axis_end; };
+
+  absl::StrAppend(&svg, "<rect class=\"timeline-frame\" x=\"", Num(left), "\" y=\"", Num(top),
+                  "\" width=\"", Num(width), "\" height=\"", Num(height),
+                  "\" fill=\"#f4f4f4\" stroke=\"#999\"/>\n", "<g class=\"timeline\">\n");
+  uint64_t start_window = 0;
+  for (const PlotRun& run : clip.runs) {
+    const double t0 = first_start + start_window * stride;
+    const double t1 = first_start + (start_window + run.length) * stride;
+    const std::string name(SymbolName(run.symbol));
+    const absl::string_view colour =
+        run.symbol >= 0 && run.symbol < kSymbolCount ? kSymbolColours[run.symbol] : "#000000";
+    absl::StrAppend(&svg, "<rect class=\"run\" data-symbol=\"", name, "\" data-start-window=\"",
+                    start_window, "\" data-windows=\"", run.length, "\" x=\"", Num(time_x(t0)),
+                    "\" y=\"", Num(top), "\" width=\"", Num(time_x(t1) - time_x(t0)),
+                    "\" height=\"", Num(height), "\" fill=\"", colour, "\"><title>",
+                    absl::StrFormat("%s: %.2f-%.2f s (%d windows)", name, t0, t1, run.length),
+                    "</title></rect>\n");
+    start_window += run.length;
+  }
+  absl::StrAppend(&svg, "</g>\n");
+  for (const TimeMark& mark : clip.marks) {
+    const double x0 = time_x(mark.start_seconds), x1 = time_x(mark.end_seconds);
+    absl::StrAppend(&svg, "<g class=\"mark\" data-start=\"",
+                    absl::StrFormat("%.3f", mark.start_seconds), "\" data-end=\"",
+                    absl::StrFormat("%.3f", mark.end_seconds), "\"><rect x=\"", Num(x0), "\" y=\"",
+                    Num(top - 4), "\" width=\"", Num(x1 - x0), "\" height=\"", Num(height + 8),
+                    "\" fill=\"none\" stroke=\"#000\" stroke-width=\"2\"/>");
+    Text(svg, (x0 + x1) / 2, top - 8, "tick", mark.label, "middle");
+    absl::StrAppend(&svg, "</g>\n");
+  }
+  const double axis_y = top + height;
+  Line(svg, left, axis_y, left + width, axis_y, "axis");
+  const double step = NiceStep(axis_end, 10);
+  for (double t = 0; t <= axis_end + 1e-9; t += step) {
+    Line(svg, time_x(t), axis_y, time_x(t), axis_y + 5, "axis");
+    Text(svg, time_x(t), axis_y + 18, "tick", absl::StrFormat("%g", std::round(t * 100) / 100),
+         "middle");
+  }
+  Text(svg, left + width / 2, axis_y + 36, "tick", "time (s)", "middle");
+  return axis_y;
+}
+
+std::string RenderClipSvg(const ClipPlot& clip) {
+  constexpr double kWidth = 960, kHeight = 560, kLeft = 70, kRight = 30;
+  constexpr double kPlotWidth = kWidth - kLeft - kRight;
+  constexpr double kTimelineTop = 104, kTimelineHeight = 56;
+  constexpr double kHistogramTop = 300, kHistogramHeight = 200;
+
+  const double fps = clip.fps > 0 ? clip.fps : 120;
+  const double duration = clip.frame_count / fps;
+  uint64_t window_count = 0;
+  for (const PlotRun& run : clip.runs) window_count += run.length;
 
   std::string svg;
   const std::string title =
@@ -174,35 +224,7 @@ std::string RenderClipSvg(const ClipPlot& clip) {
   Text(svg, kLeft, 58, "subtitle", subtitle);
 
   Text(svg, kLeft, 92, "heading", "Symbol timeline");
-  absl::StrAppend(&svg, "<rect class=\"timeline-frame\" x=\"", Num(kLeft), "\" y=\"",
-                  Num(kTimelineTop), "\" width=\"", Num(kPlotWidth), "\" height=\"",
-                  Num(kTimelineHeight), "\" fill=\"#f4f4f4\" stroke=\"#999\"/>\n",
-                  "<g class=\"timeline\">\n");
-  uint64_t start_window = 0;
-  for (const PlotRun& run : clip.runs) {
-    const double t0 = first_start + start_window * stride;
-    const double t1 = first_start + (start_window + run.length) * stride;
-    const std::string name(SymbolName(run.symbol));
-    const absl::string_view colour =
-        run.symbol >= 0 && run.symbol < kSymbolCount ? kSymbolColours[run.symbol] : "#000000";
-    absl::StrAppend(&svg, "<rect class=\"run\" data-symbol=\"", name, "\" data-start-window=\"",
-                    start_window, "\" data-windows=\"", run.length, "\" x=\"", Num(time_x(t0)),
-                    "\" y=\"", Num(kTimelineTop), "\" width=\"", Num(time_x(t1) - time_x(t0)),
-                    "\" height=\"", Num(kTimelineHeight), "\" fill=\"", colour, "\"><title>",
-                    absl::StrFormat("%s: %.2f-%.2f s (%d windows)", name, t0, t1, run.length),
-                    "</title></rect>\n");
-    start_window += run.length;
-  }
-  absl::StrAppend(&svg, "</g>\n");
-  const double axis_y = kTimelineTop + kTimelineHeight;
-  Line(svg, kLeft, axis_y, kLeft + kPlotWidth, axis_y, "axis");
-  const double step = NiceStep(axis_end, 10);
-  for (double t = 0; t <= axis_end + 1e-9; t += step) {
-    Line(svg, time_x(t), axis_y, time_x(t), axis_y + 5, "axis");
-    Text(svg, time_x(t), axis_y + 18, "tick", absl::StrFormat("%g", std::round(t * 100) / 100),
-         "middle");
-  }
-  Text(svg, kLeft + kPlotWidth / 2, axis_y + 36, "tick", "time (s)", "middle");
+  const double axis_y = Timeline(svg, clip, kLeft, kTimelineTop, kPlotWidth, kTimelineHeight);
   Legend(svg, kLeft, axis_y + 64, kPlotWidth / kSymbolCount);
 
   Text(svg, kLeft, kHistogramTop - 24, "heading", "Symbol histogram");
@@ -272,6 +294,31 @@ std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<Histo
          p == 0 ? nullptr : &query.bins, /*value_labels=*/false, 10);
     absl::StrAppend(&svg, "</g>\n");
   }
+  absl::StrAppend(&svg, "</svg>\n");
+  return svg;
+}
+
+std::string RenderTimelinesSvg(absl::string_view title, const std::vector<ClipPlot>& clips) {
+  constexpr double kWidth = 960, kLeft = 70, kRight = 30, kTop = 80;
+  constexpr double kPlotWidth = kWidth - kLeft - kRight;
+  constexpr double kRowHeight = 130, kTimelineHeight = 40;
+  const double height = kTop + clips.size() * kRowHeight + 50;
+  std::string svg;
+  OpenSvg(svg, kWidth, height, title);
+  Text(svg, kLeft, 34, "title", title);
+  Text(svg, kLeft, 58, "subtitle",
+       absl::StrFormat("%d clip%s; black frames mark the matches, numbered by rank", clips.size(),
+                       clips.size() == 1 ? "" : "s"));
+  for (std::size_t c = 0; c < clips.size(); ++c) {
+    const ClipPlot& clip = clips[c];
+    const double y = kTop + c * kRowHeight;
+    absl::StrAppend(&svg, "<g class=\"clip\" data-clip=\"", c, "\">\n");
+    Text(svg, kLeft, y + 16, "heading",
+         clip.label.empty() ? clip.name : absl::StrCat(clip.name, " (", clip.label, ")"));
+    Timeline(svg, clip, kLeft, y + 34, kPlotWidth, kTimelineHeight);
+    absl::StrAppend(&svg, "</g>\n");
+  }
+  Legend(svg, kLeft, height - 20, kPlotWidth / kSymbolCount);
   absl::StrAppend(&svg, "</svg>\n");
   return svg;
 }

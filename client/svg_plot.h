@@ -1,6 +1,7 @@
 // SVG pictures of quantized clips, written as text with no plotting library:
 // - a clip's symbol timeline (the paper's Figure 4) above its 8-bin histogram (Figure 6);
-// - a search: the query's histogram beside each hit's, on one shared scale.
+// - a search: the query's histogram beside each hit's, on one shared scale;
+// - segment search matches: the matched clips' timelines with the matched ranges marked.
 //
 // Elements carry classes for tools and tests: every timeline run is a <rect class="run"
 // data-symbol=...>, every histogram bar a <rect class="bar" data-symbol=...> (one per symbol,
@@ -26,6 +27,13 @@ struct PlotRun {
   uint32_t length = 0;  // windows
 };
 
+// A marked time range of a clip (e.g. a segment search match).
+struct TimeMark {
+  double start_seconds = 0;
+  double end_seconds = 0;
+  std::string label;  // drawn above the range, e.g. "#1"
+};
+
 struct ClipPlot {
   std::string name;
   std::string label;
@@ -37,6 +45,8 @@ struct ClipPlot {
   // spread evenly over the clip's duration.
   double window_seconds = 0;
   double stride_seconds = 0;
+  // Drawn over the timeline as <g class="mark" data-start=... data-end=...>.
+  std::vector<TimeMark> marks;
 };
 
 std::string RenderClipSvg(const ClipPlot& clip);
@@ -46,6 +56,10 @@ struct HistogramPanel {
   std::string subtitle;  // e.g. "walk  d=0.012"
   HistogramBins bins{};
 };
+
+// One timeline per clip, stacked, with its marks (no histograms): where segment search matches
+// lie.
+std::string RenderTimelinesSvg(absl::string_view title, const std::vector<ClipPlot>& clips);
 
 // The query's panel first, then one per hit; hit panels also mark the query's bins.
 std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<HistogramPanel>& hits);

@@ -28,6 +28,9 @@ inline constexpr std::array<OptionName, 4> kMetricNames = {
 inline constexpr std::array<OptionName, 3> kRerankNames = {
     {{"none"}, {"dtw-features"}, {"dtw-symbols"}}};
 
+// In the order of search::SegmentSequence; motionq.v1.SegmentSequence is this index plus one.
+inline constexpr std::array<OptionName, 2> kSegmentSequenceNames = {{{"features"}, {"symbols"}}};
+
 // The index of the entry whose name or old name is `text`; -1 if there is none.
 int FindOptionName(std::span<const OptionName> names, std::string_view text);
 

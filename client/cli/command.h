@@ -77,6 +77,7 @@ Command GetCommand();
 Command ListCommand();
 Command DeleteCommand();
 Command SearchCommand();
+Command FindCommand();
 Command TrainCommand();
 Command StatsCommand();
 Command HealthCommand();

@@ -15,9 +15,9 @@ namespace {
 
 const std::vector<Command>& Commands() {
   static const auto* commands = new std::vector<Command>{
-      UploadCommand(), UploadDirCommand(), GetCommand(),    ListCommand(),      DeleteCommand(),
-      SearchCommand(), PlotCommand(),      ExportCommand(), ExportDirCommand(), TrainCommand(),
-      StatsCommand(),  BackupCommand(),    HealthCommand(),
+      UploadCommand(), UploadDirCommand(), GetCommand(),    ListCommand(),   DeleteCommand(),
+      SearchCommand(), FindCommand(),      PlotCommand(),   ExportCommand(), ExportDirCommand(),
+      TrainCommand(),  StatsCommand(),     BackupCommand(), HealthCommand(),
   };
   return *commands;
 }

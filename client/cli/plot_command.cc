@@ -23,22 +23,7 @@ int RunPlot(CommandContext& context, const PlotFlags& flags) {
   absl::StatusOr<v1::GetStatsResponse> stats = context.client.GetStats();
   if (!stats.ok()) return ReportError(context, absl::StrCat("plot ", id), stats.status());
 
-  const v1::ClipSummary& clip = response->clip();
-  client::ClipPlot plot{.name = clip.name(),
-                        .label = clip.label(),
-                        .fps = clip.fps(),
-                        .frame_count = clip.frame_count(),
-                        .runs = {},
-                        .histogram = HistogramBinsOf(clip.histogram())};
-  for (const v1::SymbolRun& run : response->symbols()) {
-    plot.runs.push_back({.symbol = run.symbol(), .length = run.length()});
-  }
-  // The windows' timing is the active codebook's; a clip quantized by another version (a
-  // training run between the two calls) is drawn with its windows spread evenly instead.
-  if (stats->active_codebook_version() == clip.codebook_version()) {
-    plot.window_seconds = stats->active_codebook().features().window_seconds();
-    plot.stride_seconds = stats->active_codebook().features().stride_seconds();
-  }
+  const client::ClipPlot plot = ClipPlotOf(*response, &*stats);
   const std::string& out_path = flags.out;
   const absl::Status written = WriteFile(out_path, client::RenderClipSvg(plot));
   if (!written.ok()) return ReportError(context, absl::StrCat("plot ", id), written);

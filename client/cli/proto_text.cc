@@ -26,6 +26,25 @@ client::HistogramBins HistogramBinsOf(const v1::Histogram& histogram) {
   return bins;
 }
 
+client::ClipPlot ClipPlotOf(const v1::GetClipResponse& response,
+                            const v1::GetStatsResponse* stats) {
+  const v1::ClipSummary& clip = response.clip();
+  client::ClipPlot plot{.name = clip.name(),
+                        .label = clip.label(),
+                        .fps = clip.fps(),
+                        .frame_count = clip.frame_count(),
+                        .runs = {},
+                        .histogram = HistogramBinsOf(clip.histogram())};
+  for (const v1::SymbolRun& run : response.symbols()) {
+    plot.runs.push_back({.symbol = run.symbol(), .length = run.length()});
+  }
+  if (stats != nullptr && stats->active_codebook_version() == clip.codebook_version()) {
+    plot.window_seconds = stats->active_codebook().features().window_seconds();
+    plot.stride_seconds = stats->active_codebook().features().stride_seconds();
+  }
+  return plot;
+}
+
 std::string HistogramText(const v1::Histogram& histogram) {
   const client::HistogramBins bins = HistogramBinsOf(histogram);
   std::string text;

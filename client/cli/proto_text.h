@@ -10,7 +10,9 @@
 #include "absl/strings/string_view.h"
 #include "client/svg_plot.h"
 #include "google/protobuf/repeated_field.h"
+#include "motionq/v1/admin.pb.h"
 #include "motionq/v1/common.pb.h"
+#include "motionq/v1/ingest.pb.h"
 #include "nlohmann/json.hpp"
 
 namespace motionq::cli {
@@ -29,6 +31,10 @@ client::HistogramBins HistogramBinsOf(const v1::Histogram& histogram);
 std::string DurationText(uint32_t frame_count, double fps);
 // "1.5 MiB (1572864 bytes)"
 std::string ByteSizeText(uint64_t bytes);
+
+// A stored clip as a picture. The windows' timing is the active codebook's (from `stats`); a clip
+// quantized by another version, or without `stats`, is drawn with its windows spread evenly.
+client::ClipPlot ClipPlotOf(const v1::GetClipResponse& clip, const v1::GetStatsResponse* stats);
 
 // One line of compact JSON; bytes that are not UTF-8 become U+FFFD, non-finite numbers null.
 std::string JsonText(const Json& json);

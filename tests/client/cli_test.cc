@@ -211,6 +211,49 @@ TEST_F(CliTest, SearchByExampleFindsTheStoredCopyFirstAtDistanceZero) {
   EXPECT_EQ(Member(filtered, "hits").list_value().values_size(), 3);
 }
 
+TEST_F(CliTest, FindLocatesAPartOfAClipAndCountsItsMatchesInOneClip) {
+  // 1-3 s of 131_07.amc (clip 3): found first in itself, at exactly that place.
+  const Value json = RunJson({"find", "--id", "3", "--from", "1", "--to", "3", "-k", "5"});
+  const auto& matches = Member(json, "matches").list_value().values();
+  ASSERT_EQ(matches.size(), 5);
+  EXPECT_EQ(Member(matches[0], "id").number_value(), 3);
+  EXPECT_EQ(Member(matches[0], "name").string_value(), "131_07.amc");
+  EXPECT_EQ(Member(matches[0], "start_seconds").number_value(), 1.0);
+  EXPECT_EQ(Member(matches[0], "end_seconds").number_value(), 3.0);
+  EXPECT_EQ(Member(matches[0], "start_frame").number_value(), 120);
+  EXPECT_EQ(Member(matches[0], "end_frame").number_value(), 359);
+  EXPECT_EQ(Member(matches[0], "distance").number_value(), 0);
+  for (std::size_t r = 1; r < 5; ++r) {
+    EXPECT_GE(Member(matches[r], "distance").number_value(),
+              Member(matches[r - 1], "distance").number_value());
+  }
+
+  // --clip: that clip only, its matches counted in time order and drawn on its timeline.
+  const std::string svg = (dir_->path() / "find.svg").string();
+  const CliResult text = Run({"find", "--id", "3", "--from", "1", "--to", "3", "--clip", "3",
+                              "--per-clip", "3", "--svg", svg});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("3 repetitions in clip 3: "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("1.00-3.00 s"), std::string::npos) << text.out;
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(svg.c_str()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
+  const auto clips = FindByClass(doc.RootElement(), "g", "clip");
+  ASSERT_EQ(clips.size(), 1u);
+  EXPECT_EQ(FindByClass(clips[0], "g", "mark").size(), 3u);
+  EXPECT_FALSE(FindByClass(clips[0], "rect", "run").empty());
+
+  // A range past the clip's end is the server's INVALID_ARGUMENT; --from with an example is a
+  // usage error.
+  const CliResult past = Run({"find", "--id", "3", "--from", "1", "--to", "60"});
+  EXPECT_EQ(past.exit_code, 10 + 3) << past.err;
+  EXPECT_NE(past.err.find("to_seconds (60 s) is past the clip's end"), std::string::npos)
+      << past.err;
+  EXPECT_EQ(Run({"find", "--asf", TestDataPath("131.asf"), "--amc", TestDataPath("131_07.amc"),
+                 "--from", "1"})
+                .exit_code,
+            2);
+}
+
 TEST_F(CliTest, SearchSvgHasTheQueryPanelAndOnePanelPerHit) {
   const std::string svg = (dir_->path() / "search.svg").string();
   const CliResult result = Run({"search", "--id", "1", "-k", "3", "--svg", svg});
