@@ -3,9 +3,9 @@
 //
 // 1. the caller's token (server/auth.h), when the server has a tokens file, for the role the
 //    method needs (server/call_policy.h): UNAUTHENTICATED / PERMISSION_DENIED;
-// 2. for the clip streams (UploadClip, SearchByExample, FindSegmentsByExample), a place in the UploadAdmission bound,
-//    waited for up to CallGuards::upload_wait: RESOURCE_EXHAUSTED when none came free. The place
-//    is held until the implementation returns.
+// 2. for the clip streams (UploadClip, SearchByExample, FindSegmentsByExample), a place in the
+//    UploadAdmission bound, waited for up to CallGuards::upload_wait: RESOURCE_EXHAUSTED when
+//    none came free. The place is held until the implementation returns.
 //
 // The health and reflection services are not wrapped and stay open.
 //
@@ -81,9 +81,9 @@ class GuardedQueryService final : public QueryServiceBase {
                                v1::SearchResponse* response) override;
   grpc::Status FindSegments(grpc::ServerContext* context, const v1::FindSegmentsRequest* request,
                             v1::FindSegmentsResponse* response) override;
-  grpc::Status FindSegmentsByExample(
-      grpc::ServerContext* context, grpc::ServerReader<v1::FindSegmentsByExampleRequest>* stream,
-      v1::FindSegmentsResponse* response) override;
+  grpc::Status FindSegmentsByExample(grpc::ServerContext* context,
+                                     grpc::ServerReader<v1::FindSegmentsByExampleRequest>* stream,
+                                     v1::FindSegmentsResponse* response) override;
 
  private:
   QueryServiceBase& inner_;

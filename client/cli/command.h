@@ -5,6 +5,7 @@
 #ifndef MOTIONQ_CLIENT_CLI_COMMAND_H_
 #define MOTIONQ_CLIENT_CLI_COMMAND_H_
 
+#include <filesystem>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -17,6 +18,7 @@
 #include "client/motionq_client.h"
 #include "motionq/v1/common.pb.h"
 #include "util/command_line.h"
+#include "util/file.h"
 
 namespace motionq::cli {
 
@@ -69,6 +71,39 @@ void AddFilterFlags(CLI::App& app, FilterFlags* flags, absl::string_view whose);
 absl::StatusOr<std::vector<v1::Tag>> ParseTags(const std::vector<std::string>& texts);
 // The filter flags as a filter.
 absl::StatusOr<v1::ClipFilter> ParseFilter(const FilterFlags& flags);
+
+// The example-clip flags of the commands that search by an unstored clip: --asf with --amc
+// (and --fps), or --bvh.
+struct ExampleClipFlags {
+  std::string asf;
+  std::string amc;
+  std::string bvh;
+  double fps = 120;
+
+  bool given() const { return !asf.empty() || !amc.empty() || !bvh.empty(); }
+  const std::string& clip_path() const { return bvh.empty() ? amc : bvh; }
+  std::string clip_name() const { return std::filesystem::path(clip_path()).filename().string(); }
+};
+void AddExampleClipFlags(CLI::App& app, ExampleClipFlags* flags);
+// INVALID_ARGUMENT when only one of --asf and --amc is given.
+absl::Status CheckExampleClipFlags(const ExampleClipFlags& flags);
+
+// Fills an example's first message (ExampleMetadata, SegmentExampleMetadata): its name and
+// format, and for AMC the skeleton's text read from --asf and the frame rate. Fails as
+// ReadFile when --asf cannot be read.
+template <typename ExampleMetadata>
+absl::Status DescribeExampleClip(const ExampleClipFlags& flags, ExampleMetadata* metadata) {
+  metadata->set_name(flags.clip_name());
+  if (!flags.bvh.empty()) {
+    metadata->set_format(v1::CLIP_FORMAT_BVH);
+    return absl::OkStatus();
+  }
+  absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
+  if (!asf_text.ok()) return asf_text.status();
+  metadata->set_asf_text(*std::move(asf_text));
+  metadata->set_fps(flags.fps);
+  return absl::OkStatus();
+}
 
 // The commands, grouped by file.
 Command UploadCommand();

@@ -1,7 +1,6 @@
 // find: where, inside the stored clips, a motion happens: segment search with a stored clip, a
 // time range of one, or an example clip as the query.
 #include <algorithm>
-#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -23,9 +22,7 @@ struct FindFlags {
   int64_t id = 0;    // 0: not given
   double from = -1;  // < 0: not given
   double to = -1;
-  std::string asf;
-  std::string amc;
-  double fps = 120;
+  ExampleClipFlags example;
   int top_k = 10;
   int per_clip = 10;
   int64_t clip = 0;          // 0: every clip
@@ -92,14 +89,13 @@ absl::Status WriteSvg(CommandContext& context, const v1::FindSegmentsResponse& r
 
 int RunFind(CommandContext& context, const FindFlags& flags) {
   const bool by_id = flags.id > 0;
-  const bool by_example = !flags.asf.empty() || !flags.amc.empty();
-  if (by_id == by_example) {
-    return UsageError(context, "give either --id ID or both --asf and --amc");
+  if (by_id == flags.example.given()) {
+    return UsageError(context, "give either --id ID, or --bvh FILE, or both --asf and --amc");
   }
-  if (by_example && (flags.asf.empty() || flags.amc.empty())) {
-    return UsageError(context, "--asf and --amc go together");
+  if (absl::Status checked = CheckExampleClipFlags(flags.example); !checked.ok()) {
+    return UsageError(context, checked.message());
   }
-  if (by_example && (flags.from >= 0 || flags.to >= 0)) {
+  if (!by_id && (flags.from >= 0 || flags.to >= 0)) {
     return UsageError(context, "--from and --to choose a part of a stored clip (--id)");
   }
   absl::StatusOr<v1::ClipFilter> filter = ParseFilter(flags.filter);
@@ -131,15 +127,13 @@ int RunFind(CommandContext& context, const FindFlags& flags) {
     *request.mutable_options() = options;
     response = context.client.FindSegments(request);
   } else {
-    query_name = std::filesystem::path(flags.amc).filename().string();
-    absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
-    if (!asf_text.ok()) return ReportError(context, "find", asf_text.status());
+    query_name = flags.example.clip_name();
     v1::SegmentExampleMetadata metadata;
-    metadata.set_asf_text(*std::move(asf_text));
-    metadata.set_fps(flags.fps);
-    metadata.set_name(query_name);
+    if (absl::Status described = DescribeExampleClip(flags.example, &metadata); !described.ok()) {
+      return ReportError(context, "find", described);
+    }
     *metadata.mutable_options() = options;
-    response = context.client.FindSegmentsByExample(metadata, flags.amc);
+    response = context.client.FindSegmentsByExample(metadata, flags.example.clip_path());
   }
   if (!response.ok()) return ReportError(context, "find", response.status());
 
@@ -187,55 +181,55 @@ int RunFind(CommandContext& context, const FindFlags& flags) {
 }  // namespace
 
 Command FindCommand() {
-  return {.name = "find",
-          .brief = "find where a motion happens inside the stored clips",
-          .usage =
-              "find (--id ID [--from S] [--to S] | --asf SKELETON.asf --amc CLIP.amc) [-k N] "
-              "[options]",
-          .summary =
-              "Segment search: finds the parts of stored clips that move like the query, a stored "
-              "clip (--id), a part of one (--id with --from/--to, in seconds) or an example clip "
-              "(--asf/--amc, not stored). Prints rank, clip, name, start and end in seconds and "
-              "distance, closest first; a clip's matches never overlap. With --clip ID only that "
-              "clip is searched and the repetitions found are counted, in time order.",
-          .declare = [](CLI::App& app) -> CommandRunner {
-            auto flags = std::make_shared<FindFlags>();
-            AddInteger(app, "--id", &flags->id, 1, INT64_MAX, "ID",
-                       "use the stored clip ID (or a part of it) as the query")
-                ->default_str("");
-            AddNumber(app, "--from", &flags->from, 0, 1e9, "SECONDS",
-                      "with --id: the query starts here")
-                ->default_str("the clip's start");
-            AddNumber(app, "--to", &flags->to, 0, 1e9, "SECONDS", "with --id: the query ends here")
-                ->default_str("the clip's end");
-            AddText(app, "--asf", &flags->asf, "FILE", "skeleton of the example clip");
-            AddText(app, "--amc", &flags->amc, "FILE", "example clip");
-            AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the example clip");
-            AddInteger(app, "-k,--top-k", &flags->top_k, 1, 1000, "N", "number of matches");
-            AddInteger(app, "--per-clip", &flags->per_clip, 1, 1000, "N",
-                       "most matches from one clip");
-            AddInteger(app, "--clip", &flags->clip, 1, INT64_MAX, "ID",
-                       "search only this clip and count the repetitions")
-                ->default_str("every clip");
-            AddNumber(app, "--max-distance", &flags->max_distance, 0, 1e9, "D",
-                      "drop matches farther than D")
-                ->default_str("none");
-            AddNumber(app, "--band", &flags->band, 0, 1, "FRACTION",
-                      "DTW band relative to the query's length")
-                ->default_str("the server's");
-            AddNumber(app, "--min-length", &flags->min_length, 0, 1, "FRACTION",
-                      "shortest match, as a fraction of the query's length")
-                ->default_str("the server's");
-            AddNumber(app, "--max-length", &flags->max_length, 0, 10, "MULTIPLE",
-                      "longest match, as a multiple of the query's length")
-                ->default_str("the server's");
-            AddChoice(app, "--sequence", &flags->sequence, kSegmentSequenceNames, "NAME",
-                      "what DTW compares");
-            AddFilterFlags(app, &flags->filter, "only clips");
-            AddText(app, "--svg", &flags->svg, "FILE",
-                    "also draw each matched clip's timeline with its matches marked");
-            return [flags](CommandContext& context) { return RunFind(context, *flags); };
-          }};
+  return {
+      .name = "find",
+      .brief = "find where a motion happens inside the stored clips",
+      .usage =
+          "find (--id ID [--from S] [--to S] | --asf SKELETON.asf --amc CLIP.amc | --bvh CLIP.bvh) "
+          "[-k N] "
+          "[options]",
+      .summary =
+          "Segment search: finds the parts of stored clips that move like the query, a stored "
+          "clip (--id), a part of one (--id with --from/--to, in seconds) or an example clip "
+          "(--asf/--amc or --bvh, not stored). Prints rank, clip, name, start and end in seconds "
+          "and "
+          "distance, closest first; a clip's matches never overlap. With --clip ID only that "
+          "clip is searched and the repetitions found are counted, in time order.",
+      .declare = [](CLI::App& app) -> CommandRunner {
+        auto flags = std::make_shared<FindFlags>();
+        AddInteger(app, "--id", &flags->id, 1, INT64_MAX, "ID",
+                   "use the stored clip ID (or a part of it) as the query")
+            ->default_str("");
+        AddNumber(app, "--from", &flags->from, 0, 1e9, "SECONDS",
+                  "with --id: the query starts here")
+            ->default_str("the clip's start");
+        AddNumber(app, "--to", &flags->to, 0, 1e9, "SECONDS", "with --id: the query ends here")
+            ->default_str("the clip's end");
+        AddExampleClipFlags(app, &flags->example);
+        AddInteger(app, "-k,--top-k", &flags->top_k, 1, 1000, "N", "number of matches");
+        AddInteger(app, "--per-clip", &flags->per_clip, 1, 1000, "N", "most matches from one clip");
+        AddInteger(app, "--clip", &flags->clip, 1, INT64_MAX, "ID",
+                   "search only this clip and count the repetitions")
+            ->default_str("every clip");
+        AddNumber(app, "--max-distance", &flags->max_distance, 0, 1e9, "D",
+                  "drop matches farther than D")
+            ->default_str("none");
+        AddNumber(app, "--band", &flags->band, 0, 1, "FRACTION",
+                  "DTW band relative to the query's length")
+            ->default_str("the server's");
+        AddNumber(app, "--min-length", &flags->min_length, 0, 1, "FRACTION",
+                  "shortest match, as a fraction of the query's length")
+            ->default_str("the server's");
+        AddNumber(app, "--max-length", &flags->max_length, 0, 10, "MULTIPLE",
+                  "longest match, as a multiple of the query's length")
+            ->default_str("the server's");
+        AddChoice(app, "--sequence", &flags->sequence, kSegmentSequenceNames, "NAME",
+                  "what DTW compares");
+        AddFilterFlags(app, &flags->filter, "only clips");
+        AddText(app, "--svg", &flags->svg, "FILE",
+                "also draw each matched clip's timeline with its matches marked");
+        return [flags](CommandContext& context) { return RunFind(context, *flags); };
+      }};
 }
 
 }  // namespace motionq::cli

@@ -84,6 +84,22 @@ void AddFilterFlags(CLI::App& app, FilterFlags* flags, absl::string_view whose) 
   AddTexts(app, "--tag", &flags->tags, "KEY=VALUE", absl::StrCat(whose, " with this tag"));
 }
 
+void AddExampleClipFlags(CLI::App& app, ExampleClipFlags* flags) {
+  CLI::Option* asf = AddText(app, "--asf", &flags->asf, "FILE", "skeleton of the example AMC clip");
+  CLI::Option* amc = AddText(app, "--amc", &flags->amc, "FILE", "example AMC clip");
+  CLI::Option* bvh = AddText(app, "--bvh", &flags->bvh, "FILE", "example BVH clip");
+  CLI::Option* fps =
+      AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS", "frame rate of the example AMC clip");
+  bvh->excludes(asf)->excludes(amc)->excludes(fps);
+}
+
+absl::Status CheckExampleClipFlags(const ExampleClipFlags& flags) {
+  if (flags.bvh.empty() && flags.asf.empty() != flags.amc.empty()) {
+    return absl::InvalidArgumentError("--asf and --amc go together");
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::vector<v1::Tag>> ParseTags(const std::vector<std::string>& texts) {
   std::vector<v1::Tag> tags;
   for (const std::string& text : texts) {

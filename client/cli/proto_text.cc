@@ -29,12 +29,12 @@ client::HistogramBins HistogramBinsOf(const v1::Histogram& histogram) {
 client::ClipPlot ClipPlotOf(const v1::GetClipResponse& response,
                             const v1::GetStatsResponse* stats) {
   const v1::ClipSummary& clip = response.clip();
-  client::ClipPlot plot{.name = clip.name(),
-                        .label = clip.label(),
-                        .fps = clip.fps(),
-                        .frame_count = clip.frame_count(),
-                        .runs = {},
-                        .histogram = HistogramBinsOf(clip.histogram())};
+  client::ClipPlot plot;
+  plot.name = clip.name();
+  plot.label = clip.label();
+  plot.fps = clip.fps();
+  plot.frame_count = clip.frame_count();
+  plot.histogram = HistogramBinsOf(clip.histogram());
   for (const v1::SymbolRun& run : response.symbols()) {
     plot.runs.push_back({.symbol = run.symbol(), .length = run.length()});
   }

@@ -1,6 +1,5 @@
 // search: nearest stored clips to a stored clip (--id) or to an example clip (--asf/--amc or
 // --bvh).
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -66,10 +65,7 @@ absl::Status WriteSvg(const v1::SearchResponse& response, const std::string& que
 
 struct SearchFlags {
   int64_t id = 0;  // 0: not given
-  std::string asf;
-  std::string amc;
-  std::string bvh;
-  double fps = 120;
+  ExampleClipFlags example;
   int top_k = 5;
   std::string metric = "chi-square";
   std::string rerank = "dtw-features";
@@ -82,13 +78,11 @@ struct SearchFlags {
 
 int RunSearch(CommandContext& context, const SearchFlags& flags) {
   const bool by_id = flags.id > 0;
-  const bool by_bvh = !flags.bvh.empty();
-  const bool by_example = !flags.asf.empty() || !flags.amc.empty() || by_bvh;
-  if (by_id == by_example) {
+  if (by_id == flags.example.given()) {
     return UsageError(context, "give either --id ID, or --bvh FILE, or both --asf and --amc");
   }
-  if (by_example && !by_bvh && (flags.asf.empty() || flags.amc.empty())) {
-    return UsageError(context, "--asf and --amc go together");
+  if (absl::Status checked = CheckExampleClipFlags(flags.example); !checked.ok()) {
+    return UsageError(context, checked.message());
   }
   absl::StatusOr<v1::ClipFilter> filter = ParseFilter(flags.filter);
   if (!filter.ok()) return UsageError(context, filter.status().message());
@@ -111,20 +105,13 @@ int RunSearch(CommandContext& context, const SearchFlags& flags) {
     *request.mutable_options() = options;
     response = context.client.SearchById(request);
   } else {
-    const std::string& clip_path = by_bvh ? flags.bvh : flags.amc;
-    query_name = std::filesystem::path(clip_path).filename().string();
+    query_name = flags.example.clip_name();
     v1::ExampleMetadata metadata;
-    if (by_bvh) {
-      metadata.set_format(v1::CLIP_FORMAT_BVH);
-    } else {
-      absl::StatusOr<std::string> asf_text = ReadFile(flags.asf);
-      if (!asf_text.ok()) return ReportError(context, "search", asf_text.status());
-      metadata.set_asf_text(*std::move(asf_text));
-      metadata.set_fps(flags.fps);
+    if (absl::Status described = DescribeExampleClip(flags.example, &metadata); !described.ok()) {
+      return ReportError(context, "search", described);
     }
-    metadata.set_name(query_name);
     *metadata.mutable_options() = options;
-    response = context.client.SearchByExample(metadata, clip_path);
+    response = context.client.SearchByExample(metadata, flags.example.clip_path());
   }
   if (!response.ok()) return ReportError(context, "search", response.status());
 
@@ -176,13 +163,7 @@ Command SearchCommand() {
             AddInteger(app, "--id", &flags->id, 1, INT64_MAX, "ID",
                        "use the stored clip ID as the query")
                 ->default_str("");
-            CLI::Option* asf =
-                AddText(app, "--asf", &flags->asf, "FILE", "skeleton of the example AMC clip");
-            CLI::Option* amc = AddText(app, "--amc", &flags->amc, "FILE", "example AMC clip");
-            CLI::Option* bvh = AddText(app, "--bvh", &flags->bvh, "FILE", "example BVH clip");
-            CLI::Option* fps = AddNumber(app, "--fps", &flags->fps, 1, 10000, "FPS",
-                                         "frame rate of the example AMC clip");
-            bvh->excludes(asf)->excludes(amc)->excludes(fps);
+            AddExampleClipFlags(app, &flags->example);
             AddInteger(app, "-k,--top-k", &flags->top_k, 1, 1000, "N", "number of hits");
             AddChoice(app, "--metric", &flags->metric, kMetricNames, "NAME", "histogram distance");
             AddChoice(app, "--rerank", &flags->rerank, kRerankNames, "NAME",

@@ -410,10 +410,20 @@ TEST_F(CliMutationTest, BvhUploadSearchAndListingGoThroughTheBvhFlag) {
   const Value& hit = Member(result, "hits").list_value().values(0);
   EXPECT_EQ(Member(hit, "name").string_value(), "01_01.bvh");  // the stored copy, at distance 0
   EXPECT_EQ(Member(hit, "distance").number_value(), 0);
+  // Segment search takes a BVH example too: the stored copy, from its start, at distance 0.
+  const CliResult find = Run({"find", "--bvh", TestDataPath("bvh/01_01.bvh"), "-k", "1", "--json"});
+  ASSERT_EQ(find.exit_code, 0) << find.err;
+  const Value found = ParseJson(find.out);
+  ASSERT_EQ(Member(found, "matches").list_value().values_size(), 1) << find.out;
+  const Value& match = Member(found, "matches").list_value().values(0);
+  EXPECT_EQ(Member(match, "name").string_value(), "01_01.bvh");
+  EXPECT_EQ(Member(match, "start_seconds").number_value(), 0);
+  EXPECT_EQ(Member(match, "distance").number_value(), 0);
 
   // A BVH file holds its skeleton and rate: --asf or --fps with --bvh is a usage error.
   EXPECT_EQ(Run({"upload", "--bvh", TestDataPath("bvh/01_01.bvh"), "--fps", "60"}).exit_code, 2);
   EXPECT_EQ(Run({"search", "--bvh", "x.bvh", "--asf", "y.asf"}).exit_code, 2);
+  EXPECT_EQ(Run({"find", "--bvh", "x.bvh", "--fps", "60"}).exit_code, 2);
 }
 
 TEST(CliLimitTest, UploadOverTheServersLimitIsResourceExhausted) {
