@@ -1,5 +1,7 @@
-// plot: a stored clip's symbol timeline above its histogram, as SVG.
+// plot: a stored clip's symbol timeline above its histogram, as SVG, optionally with the
+// segment-search matches of a `find --json` result marked on the timeline.
 #include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "client/cli/command.h"
@@ -14,7 +16,41 @@ namespace {
 struct PlotFlags {
   int64_t id = 0;
   std::string out;
+  std::string matches;  // a `find --json` output; empty: no marks
 };
+
+// The matches in `path` (the JSON `find --json` prints) that lie in clip `id`, labelled by
+// rank. INVALID_ARGUMENT naming the file and what was expected when it is not such a result.
+absl::StatusOr<std::vector<client::TimeMark>> ReadMatchMarks(const std::string& path, int64_t id) {
+  absl::StatusOr<std::string> text = ReadFile(path);
+  if (!text.ok()) return text.status();
+  const Json json = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  const auto invalid = [&path](absl::string_view what) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": expected the output of motionq find --json: ", what));
+  };
+  if (json.is_discarded()) return invalid("not JSON");
+  if (!json.is_object() || !json.contains("matches") || !json["matches"].is_array()) {
+    return invalid("no \"matches\" list");
+  }
+  std::vector<client::TimeMark> marks;
+  int index = 0;
+  for (const Json& match : json["matches"]) {
+    ++index;
+    const auto number = [&match](const char* key) {
+      return match.is_object() && match.contains(key) && match[key].is_number();
+    };
+    if (!number("id") || !number("start_seconds") || !number("end_seconds")) {
+      return invalid(
+          absl::StrCat("match ", index, " lacks a numeric id, start_seconds or end_seconds"));
+    }
+    if (match["id"].get<int64_t>() != id) continue;
+    const int rank = number("rank") ? match["rank"].get<int>() : index;
+    marks.push_back({match["start_seconds"].get<double>(), match["end_seconds"].get<double>(),
+                     absl::StrCat("#", rank)});
+  }
+  return marks;
+}
 
 int RunPlot(CommandContext& context, const PlotFlags& flags) {
   const int64_t id = flags.id;
@@ -23,7 +59,12 @@ int RunPlot(CommandContext& context, const PlotFlags& flags) {
   absl::StatusOr<v1::GetStatsResponse> stats = context.client.GetStats();
   if (!stats.ok()) return ReportError(context, absl::StrCat("plot ", id), stats.status());
 
-  const client::ClipPlot plot = ClipPlotOf(*response, &*stats);
+  client::ClipPlot plot = ClipPlotOf(*response, &*stats);
+  if (!flags.matches.empty()) {
+    absl::StatusOr<std::vector<client::TimeMark>> marks = ReadMatchMarks(flags.matches, id);
+    if (!marks.ok()) return ReportError(context, absl::StrCat("plot ", id), marks.status());
+    plot.marks = *std::move(marks);
+  }
   const std::string& out_path = flags.out;
   const absl::Status written = WriteFile(out_path, client::RenderClipSvg(plot));
   if (!written.ok()) return ReportError(context, absl::StrCat("plot ", id), written);
@@ -31,11 +72,14 @@ int RunPlot(CommandContext& context, const PlotFlags& flags) {
     context.out << JsonText({{"id", id},
                              {"out", out_path},
                              {"runs", plot.runs.size()},
-                             {"bars", client::kSymbolCount}})
+                             {"bars", client::kSymbolCount},
+                             {"marks", plot.marks.size()}})
                 << "\n";
   } else {
     context.out << "wrote " << out_path << " (" << plot.runs.size() << " runs, "
-                << client::kSymbolCount << " histogram bars)\n";
+                << client::kSymbolCount << " histogram bars";
+    if (!flags.matches.empty()) context.out << ", " << plot.marks.size() << " matches marked";
+    context.out << ")\n";
   }
   return kExitOk;
 }
@@ -46,15 +90,18 @@ Command PlotCommand() {
   return {
       .name = "plot",
       .brief = "draw a clip's symbol timeline and histogram as SVG",
-      .usage = "plot ID --out FILE.svg",
+      .usage = "plot ID --out FILE.svg [--matches FIND.json]",
       .summary =
           "Draws a stored clip as SVG: its symbol timeline (time on x, one colour "
           "per symbol) above its 8-bin symbol histogram, with name, label and "
-          "duration.",
+          "duration. With --matches, the clip's matches in a saved `motionq find --json` "
+          "result are marked on the timeline with their ranks.",
       .declare = [](CLI::App& app) -> CommandRunner {
         auto flags = std::make_shared<PlotFlags>();
         AddInteger(app, "ID", &flags->id, 1, INT64_MAX, "ID", "the clip's id")->required();
         AddText(app, "-o,--out", &flags->out, "FILE.svg", "where to write the picture")->required();
+        AddText(app, "--matches", &flags->matches, "FILE.json",
+                "mark this clip's matches from the output of find --json");
         return [flags](CommandContext& context) { return RunPlot(context, *flags); };
       }};
 }

@@ -7,11 +7,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 
 #include "tests/client/cli_test_util.h"
 #include "tests/client/svg_test_util.h"
+#include "util/file.h"
 
 namespace motionq::client::testing {
 namespace {
@@ -252,6 +254,47 @@ TEST_F(CliTest, FindLocatesAPartOfAClipAndCountsItsMatchesInOneClip) {
                  "--from", "1"})
                 .exit_code,
             2);
+}
+
+TEST_F(CliTest, PlotMarksTheClipsMatchesFromASavedFindResult) {
+  const CliResult find =
+      Run({"find", "--id", "3", "--from", "1", "--to", "3", "-k", "5", "--json"});
+  ASSERT_EQ(find.exit_code, 0) << find.err;
+  const Value found = ParseJson(find.out);
+  std::vector<std::pair<double, double>> in_clip3;
+  for (const Value& match : Member(found, "matches").list_value().values()) {
+    if (Member(match, "id").number_value() == 3) {
+      in_clip3.emplace_back(Member(match, "start_seconds").number_value(),
+                            Member(match, "end_seconds").number_value());
+    }
+  }
+  ASSERT_FALSE(in_clip3.empty());
+  const std::filesystem::path matches = dir_->path() / "find.json";
+  ASSERT_TRUE(WriteFile(matches.string(), find.out).ok());
+
+  const std::string svg = (dir_->path() / "marked.svg").string();
+  const Value plotted = RunJson({"plot", "3", "--out", svg, "--matches", matches.string()});
+  EXPECT_EQ(Member(plotted, "marks").number_value(), in_clip3.size());
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(svg.c_str()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
+  const auto marks = FindByClass(doc.RootElement(), "g", "mark");
+  ASSERT_EQ(marks.size(), in_clip3.size());
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    EXPECT_NEAR(marks[i]->DoubleAttribute("data-start"), in_clip3[i].first, 5e-4);
+    EXPECT_NEAR(marks[i]->DoubleAttribute("data-end"), in_clip3[i].second, 5e-4);
+  }
+
+  // A file that is not a find result is refused, naming it; no picture is written.
+  const std::filesystem::path bad = dir_->path() / "bad.json";
+  ASSERT_TRUE(WriteFile(bad.string(), "{\"matches\": [{\"id\": 3}]}").ok());
+  const std::string unwritten = (dir_->path() / "unwritten.svg").string();
+  const CliResult refused = Run({"plot", "3", "--out", unwritten, "--matches", bad.string()});
+  EXPECT_EQ(refused.exit_code, 10 + 3) << refused.err;
+  EXPECT_NE(
+      refused.err.find(bad.string() + ": expected the output of motionq find --json: match 1"),
+      std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(unwritten));
 }
 
 TEST_F(CliTest, SearchSvgHasTheQueryPanelAndOnePanelPerHit) {
@@ -511,8 +554,8 @@ TEST_F(CliMutationTest, TrainFitsANewCodebookAndStatsShowsIt) {
 // No server needed.
 TEST(CliUsageTest, HelpTextsMatchTheGoldenFiles) {
   for (const std::string command :
-       {"upload", "upload-dir", "get", "list", "delete", "search", "plot", "export", "export-dir",
-        "train", "stats", "backup", "health"}) {
+       {"upload", "upload-dir", "get", "list", "delete", "search", "find", "plot", "export",
+        "export-dir", "train", "stats", "backup", "health"}) {
     const CliResult result = RunCli({command, "--help"});
     EXPECT_EQ(result.exit_code, 0) << command;
     EXPECT_EQ(result.out.rfind("Usage: motionq " + command, 0), 0u) << result.out;
