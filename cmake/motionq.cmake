@@ -4,7 +4,7 @@
 set(MOTIONQ_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 # MOTIONQ_SANITIZE=address,undefined instruments every target of the build folder (use a separate
-# one: scripts/sanitize-test.sh). UBSan findings abort, so ctest reports them as failures.
+# one: scripts/test.sh uses build-test/). UBSan findings abort, so ctest reports them as failures.
 set(MOTIONQ_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")
 if(MOTIONQ_SANITIZE)
   add_compile_options(-fsanitize=${MOTIONQ_SANITIZE} -fno-omit-frame-pointer

@@ -23,7 +23,9 @@ echo "== dependencies"
 "$root/scripts/install-deps.sh"
 
 echo "== build ($build)"
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+# -g1: line tables only; backtraces keep file and line and the compiles skip variable locations.
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" >/dev/null
 cmake --build "$build" -j"$(nproc)" --target motionq-server motionq
 server_bin="$build/bin/motionq-server"
 motionq=("$build/bin/motionq" --server "$listen")
