@@ -22,6 +22,9 @@
 //               a second (--seconds rounds, kinds taking turns); the median round. Beside it the
 //               process CPU time per call at 8 threads (server and clients together): steadier
 //               than calls per second on a VM whose idle and stolen time vary between runs.
+//   segments    FindSegments of 3 s of a random stored clip (top 10 over the database), in
+//               process and over gRPC, beside echo in the same blocks; --latency-calls / 20
+//               calls each.
 //   upload      UploadClip of a 10,000-frame clip (07_01.amc's frames looped and renumbered):
 //               server time from the server's own per-RPC log line, and client round trip;
 //               median of 5 uploads.
@@ -71,6 +74,8 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "motionq/v1/ingest.grpc.pb.h"
 #include "motionq/v1/query.grpc.pb.h"
+#include "search/clip_index.h"
+#include "search/subsequence_search.h"
 #include "server/process_tuning.h"
 #include "server/server.h"
 #include "server/server_config.h"
@@ -199,6 +204,47 @@ Call SearchCall(v1::QueryService::Stub& query, std::int64_t clip_count, v1::Rera
     request.mutable_options()->set_rerank_candidates(candidates);
     v1::SearchResponse response;
     return query.SearchById(&context, request, &response).ok() && response.hits_size() == 10;
+  };
+}
+
+// A 3 s part of a stored clip: the query of the segment-search figures.
+struct SegmentQuery {
+  std::int64_t clip_id = 0;
+  double from_seconds = 0;
+};
+constexpr double kSegmentQuerySeconds = 3;
+
+// Queries from every clip at least kSegmentQuerySeconds long, a random start in each.
+std::vector<SegmentQuery> SegmentQueries(const search::ClipIndex& index, std::int64_t clip_count,
+                                         double* stored_seconds) {
+  std::mt19937 random(7);
+  std::vector<SegmentQuery> queries;
+  *stored_seconds = 0;
+  for (std::int64_t id = 1; id <= clip_count; ++id) {
+    const std::shared_ptr<const search::IndexedClipInfo> clip = index.Find(id);
+    if (clip == nullptr || clip->fps <= 0) continue;
+    const double seconds = static_cast<double>(clip->frame_count) / clip->fps;
+    *stored_seconds += seconds;
+    if (seconds < kSegmentQuerySeconds + 0.5) continue;
+    queries.push_back(
+        {id, std::uniform_real_distribution<double>(0, seconds - kSegmentQuerySeconds)(random)});
+  }
+  return queries;
+}
+
+// FindSegments of a random one of `queries`, top 10 over the database.
+Call FindSegmentsCall(v1::QueryService::Stub& query, const std::vector<SegmentQuery>& queries) {
+  return [&query, &queries](std::mt19937& random) {
+    const SegmentQuery& chosen =
+        queries[std::uniform_int_distribution<std::size_t>(0, queries.size() - 1)(random)];
+    grpc::ClientContext context;
+    v1::FindSegmentsRequest request;
+    request.set_clip_id(chosen.clip_id);
+    request.set_from_seconds(chosen.from_seconds);
+    request.set_to_seconds(chosen.from_seconds + kSegmentQuerySeconds);
+    request.mutable_options()->set_top_k(10);
+    v1::FindSegmentsResponse response;
+    return query.FindSegments(&context, request, &response).ok() && response.matches_size() > 0;
   };
 }
 
@@ -634,6 +680,40 @@ int Run(const Flags& flags) {
                   100 * eight_median / Median(eight[0]));
     }
     std::printf("\n");
+  }
+
+  // Segment search: 3 s of a random stored clip against the whole database, in process and over
+  // gRPC beside echo, the kinds taking turns.
+  double stored_seconds = 0;
+  const std::vector<SegmentQuery> segment_queries =
+      SegmentQueries((*server)->engine().index(), clip_count, &stored_seconds);
+  if (!segment_queries.empty()) {
+    const Call engine_find = [&](std::mt19937& random) {
+      const SegmentQuery& chosen = segment_queries[std::uniform_int_distribution<std::size_t>(
+          0, segment_queries.size() - 1)(random)];
+      search::SegmentSearchOptions options;
+      options.k = 10;
+      auto result = (*server)->engine().FindSegments(
+          chosen.clip_id, {chosen.from_seconds, chosen.from_seconds + kSegmentQuerySeconds},
+          options);
+      return result.ok() && !result->matches.empty();
+    };
+    const int segment_calls = std::max(20, flags.latency_calls / 20);
+    const std::vector<Latency> segment = MeasureLatencies(
+        {echo, engine_find, FindSegmentsCall(*query, segment_queries)}, segment_calls, rounds);
+    std::printf(
+        "\nsegment search, %.1f h stored, query %.0f s of a stored clip, top 10 (%d calls "
+        "each)\n",
+        stored_seconds / 3600, kSegmentQuerySeconds, segment_calls);
+    std::printf("%-52s %9s %9s\n", "call", "p50 us", "p99 us");
+    const char* segment_names[] = {"echo (health Check)", "in-process MotionEngine::FindSegments",
+                                   "FindSegments over gRPC"};
+    for (std::size_t kind = 0; kind < segment.size(); ++kind) {
+      std::printf("%-52s %9.0f %9.0f", segment_names[kind], segment[kind].p50_us,
+                  segment[kind].p99_us);
+      if (kind == 2) std::printf("   (p50 echo + %.0f us)", segment[2].p50_us - segment[0].p50_us);
+      std::printf("\n");
+    }
   }
 
   // Upload: server time from the server's log line for each call.

@@ -275,6 +275,17 @@ absl::StatusOr<v1::GetSkeletonResponse> Client::GetSkeleton(int64_t skeleton_id)
   return ResponseOr(std::move(status), std::move(response));
 }
 
+absl::StatusOr<v1::GetPosesResponse> Client::GetPoses(int64_t clip_id, uint32_t count) {
+  v1::GetPosesRequest request;
+  request.set_clip_id(clip_id);
+  request.set_count(count);
+  v1::GetPosesResponse response;
+  absl::Status status = CallWithRetries(options_, /*retryable=*/true, [&](auto& context) {
+    return ToAbslStatus(ingest_->GetPoses(&context, request, &response));
+  });
+  return ResponseOr(std::move(status), std::move(response));
+}
+
 absl::StatusOr<v1::BackupHeader> Client::Backup(const std::string& path) {
   v1::BackupHeader header;
   absl::Status status = CallWithRetries(options_, /*retryable=*/true, [&](auto& context) {

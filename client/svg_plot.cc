@@ -109,6 +109,86 @@ void Legend(std::string& svg, double x, double y, double item_width) {
   absl::StrAppend(&svg, "</g>\n");
 }
 
+// The horizontal axis of a view: front shows the lowest-numbered axis that is not up (x for a
+// y-up rig), side the other one.
+int HorizontalAxis(const PoseStrip& strip, bool side) {
+  const int first = strip.up_axis == 0 ? 1 : 0;
+  const int second = 3 - strip.up_axis - first;
+  return side ? second : first;
+}
+
+// Length units to pixels, the same for every pose of the strip and both views, so that the
+// tallest pose fills `height` and the widest fits a cell.
+double PoseScale(const PoseStrip& strip, double cell_width, double height) {
+  double up_min = INFINITY, up_max = -INFINITY, widest = 0;
+  for (const PoseStrip::Pose& pose : strip.poses) {
+    for (const bool side : {false, true}) {
+      const int h = HorizontalAxis(strip, side);
+      double h_min = INFINITY, h_max = -INFINITY;
+      for (const auto& p : pose.positions) {
+        up_min = std::min(up_min, p[strip.up_axis]);
+        up_max = std::max(up_max, p[strip.up_axis]);
+        h_min = std::min(h_min, p[h]);
+        h_max = std::max(h_max, p[h]);
+      }
+      if (h_max > h_min) widest = std::max(widest, h_max - h_min);
+    }
+  }
+  const double tallest = up_max > up_min ? up_max - up_min : 1;
+  return std::min(0.9 * height / tallest, widest > 0 ? 0.9 * cell_width / widest : INFINITY);
+}
+
+// One row of stick figures in the box, one cell per pose, each centred in its cell, all
+// standing on the lowest point of the strip; times under the front view.
+void PoseRow(std::string& svg, const PoseStrip& strip, bool side, double left, double top,
+             double width, double height, bool time_labels) {
+  constexpr absl::string_view kPartNames[] = {"torso", "arms", "legs"};
+  const double cell = width / strip.poses.size();
+  const double scale = PoseScale(strip, cell, height);
+  const double up_sign = strip.up_negative ? -1 : 1;
+  double floor = INFINITY;
+  for (const PoseStrip::Pose& pose : strip.poses) {
+    for (const auto& p : pose.positions) floor = std::min(floor, up_sign * p[strip.up_axis]);
+  }
+  const int h = HorizontalAxis(strip, side);
+  for (std::size_t i = 0; i < strip.poses.size(); ++i) {
+    const PoseStrip::Pose& pose = strip.poses[i];
+    double h_min = INFINITY, h_max = -INFINITY;
+    for (const auto& p : pose.positions) {
+      h_min = std::min(h_min, p[h]);
+      h_max = std::max(h_max, p[h]);
+    }
+    const double centre_x = left + (i + 0.5) * cell, centre_h = (h_min + h_max) / 2;
+    const auto x = [&](const std::array<double, 3>& p) {
+      return centre_x + scale * (p[h] - centre_h);
+    };
+    const auto y = [&](const std::array<double, 3>& p) {
+      return top + height - 0.05 * height - scale * (up_sign * p[strip.up_axis] - floor);
+    };
+    absl::StrAppend(&svg, "<g class=\"pose\" data-view=\"", side ? "side" : "front",
+                    "\" data-seconds=\"", absl::StrFormat("%.3f", pose.seconds), "\">\n");
+    for (std::size_t j = 0; j < strip.joints.size() && j < pose.positions.size(); ++j) {
+      const PoseStrip::Joint& joint = strip.joints[j];
+      if (joint.parent < 0 || static_cast<std::size_t>(joint.parent) >= pose.positions.size()) {
+        continue;
+      }
+      const bool placed = joint.part >= 0 && joint.part < 3;
+      const auto& from = pose.positions[joint.parent];
+      const auto& to = pose.positions[j];
+      absl::StrAppend(&svg, "<line class=\"bone\" data-part=\"",
+                      placed ? kPartNames[joint.part] : "none", "\" x1=\"", Num(x(from)),
+                      "\" y1=\"", Num(y(from)), "\" x2=\"", Num(x(to)), "\" y2=\"", Num(y(to)),
+                      "\" stroke=\"", placed ? kSymbolColours[1 + joint.part] : "#888888",
+                      "\" stroke-width=\"2\" stroke-linecap=\"round\"/>\n");
+    }
+    absl::StrAppend(&svg, "</g>\n");
+    if (time_labels) {
+      Text(svg, centre_x, top + height + 12, "tick", absl::StrFormat("%.2f s", pose.seconds),
+           "middle");
+    }
+  }
+}
+
 }  // namespace
 
 std::string XmlEscape(absl::string_view text) {
@@ -203,10 +283,14 @@ static double Timeline(std::string& svg, const ClipPlot& clip, double left, doub
 }
 
 std::string RenderClipSvg(const ClipPlot& clip) {
-  constexpr double kWidth = 960, kHeight = 560, kLeft = 70, kRight = 30;
+  constexpr double kWidth = 960, kLeft = 70, kRight = 30;
   constexpr double kPlotWidth = kWidth - kLeft - kRight;
-  constexpr double kTimelineTop = 104, kTimelineHeight = 56;
-  constexpr double kHistogramTop = 300, kHistogramHeight = 200;
+  constexpr double kPoseHeight = 120, kPoseGap = 16;
+  // The poses, when drawn, push everything below them down.
+  const double shift = clip.poses.empty() ? 0 : 2 * kPoseHeight + kPoseGap + 48;
+  const double kHeight = 560 + shift;
+  const double kTimelineTop = 104 + shift, kTimelineHeight = 56;
+  const double kHistogramTop = 300 + shift, kHistogramHeight = 200;
 
   const double fps = clip.fps > 0 ? clip.fps : 120;
   const double duration = clip.frame_count / fps;
@@ -223,7 +307,16 @@ std::string RenderClipSvg(const ClipPlot& clip) {
                         clip.frame_count, fps, duration, window_count);
   Text(svg, kLeft, 58, "subtitle", subtitle);
 
-  Text(svg, kLeft, 92, "heading", "Symbol timeline");
+  if (!clip.poses.empty()) {
+    Text(svg, kLeft, 92, "heading", "Poses: front view above, side view below");
+    absl::StrAppend(&svg, "<g class=\"poses\">\n");
+    PoseRow(svg, clip.poses, /*side=*/false, kLeft, 100, kPlotWidth, kPoseHeight,
+            /*time_labels=*/false);
+    PoseRow(svg, clip.poses, /*side=*/true, kLeft, 100 + kPoseHeight + kPoseGap, kPlotWidth,
+            kPoseHeight, /*time_labels=*/true);
+    absl::StrAppend(&svg, "</g>\n");
+  }
+  Text(svg, kLeft, 92 + shift, "heading", "Symbol timeline");
   const double axis_y = Timeline(svg, clip, kLeft, kTimelineTop, kPlotWidth, kTimelineHeight);
   Legend(svg, kLeft, axis_y + 64, kPlotWidth / kSymbolCount);
 
@@ -249,8 +342,11 @@ std::string RenderClipSvg(const ClipPlot& clip) {
 
 std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<HistogramPanel>& hits) {
   constexpr int kColumns = 4;
-  constexpr double kPanelWidth = 220, kPanelHeight = 200, kGap = 12, kMargin = 20;
-  constexpr double kHeaderHeight = 92;
+  constexpr double kPanelWidth = 220, kBarsPanelHeight = 200, kGap = 12, kMargin = 20;
+  constexpr double kHeaderHeight = 92, kPoseHeight = 80;
+  bool any_poses = !query.poses.empty();
+  for (const HistogramPanel& hit : hits) any_poses = any_poses || !hit.poses.empty();
+  const double kPanelHeight = kBarsPanelHeight + (any_poses ? kPoseHeight + 16 : 0);
   const int panel_count = 1 + static_cast<int>(hits.size());
   const int columns = std::min(kColumns, panel_count);
   const int rows = (panel_count + kColumns - 1) / kColumns;
@@ -290,8 +386,12 @@ std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<Histo
     }
     Text(svg, x + 8, y + 18, "panel-title", title);
     Text(svg, x + 8, y + 34, "panel-subtitle", panel.subtitle);
-    Bars(svg, x + 8, y + 46, kPanelWidth - 16, kPanelHeight - 70, top, panel.bins,
+    Bars(svg, x + 8, y + 46, kPanelWidth - 16, kBarsPanelHeight - 70, top, panel.bins,
          p == 0 ? nullptr : &query.bins, /*value_labels=*/false, 10);
+    if (!panel.poses.empty()) {
+      PoseRow(svg, panel.poses, /*side=*/false, x + 8, y + kBarsPanelHeight - 4, kPanelWidth - 16,
+              kPoseHeight, /*time_labels=*/false);
+    }
     absl::StrAppend(&svg, "</g>\n");
   }
   absl::StrAppend(&svg, "</svg>\n");

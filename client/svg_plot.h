@@ -1,7 +1,8 @@
 // SVG pictures of quantized clips, written as text with no plotting library:
 // - a clip's symbol timeline (the paper's Figure 4) above its 8-bin histogram (Figure 6);
 // - a search: the query's histogram beside each hit's, on one shared scale;
-// - segment search matches: the matched clips' timelines with the matched ranges marked.
+// - segment search matches: the matched clips' timelines with the matched ranges marked;
+// - stick-figure poses, in the clip picture and in each search panel.
 //
 // Elements carry classes for tools and tests: every timeline run is a <rect class="run"
 // data-symbol=...>, every histogram bar a <rect class="bar" data-symbol=...> (one per symbol,
@@ -27,6 +28,26 @@ struct PlotRun {
   uint32_t length = 0;  // windows
 };
 
+// Stick figures of a clip at chosen moments (IngestService.GetPoses), drawn in the body parts'
+// symbol colours (torso T, arms A, legs L): every bone is a <line class="bone" data-part=...>
+// inside a <g class="pose" data-view="front|side" data-seconds=...>.
+struct PoseStrip {
+  struct Joint {
+    int parent = -1;  // an earlier joint; -1 for the root
+    int part = -1;    // 0 torso, 1 arms, 2 legs; -1 none
+  };
+  struct Pose {
+    double seconds = 0;
+    std::vector<std::array<double, 3>> positions;  // one per joint
+  };
+  std::vector<Joint> joints;
+  int up_axis = 1;  // 0, 1, 2: x, y, z
+  bool up_negative = false;
+  std::vector<Pose> poses;
+
+  bool empty() const { return joints.empty() || poses.empty(); }
+};
+
 // A marked time range of a clip (e.g. a segment search match).
 struct TimeMark {
   double start_seconds = 0;
@@ -47,6 +68,8 @@ struct ClipPlot {
   double stride_seconds = 0;
   // Drawn over the timeline as <g class="mark" data-start=... data-end=...>.
   std::vector<TimeMark> marks;
+  // Drawn above the timeline, front and side view, when not empty.
+  PoseStrip poses;
 };
 
 std::string RenderClipSvg(const ClipPlot& clip);
@@ -55,6 +78,8 @@ struct HistogramPanel {
   std::string title;     // e.g. "#1 07_01.amc"
   std::string subtitle;  // e.g. "walk  d=0.012"
   HistogramBins bins{};
+  // Drawn under the bars (front view) when not empty.
+  PoseStrip poses;
 };
 
 // One timeline per clip, stacked, with its marks (no histograms): where segment search matches

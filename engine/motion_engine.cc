@@ -12,6 +12,7 @@
 #include "core/bvh_writer.h"
 #include "core/codebook_file.h"
 #include "core/rig_mapping.h"
+#include "core/stick_figures.h"
 #include "core/window_features.h"
 #include "engine/internal/segment_times.h"
 #include "util/status.h"
@@ -58,6 +59,20 @@ IndexedClipInfo InfoOf(std::int64_t clip_id, storage::ClipMetadata metadata,
   info.fps = metadata.fps;
   info.frame_count = metadata.frame_count;
   return info;
+}
+
+// The whole of a stored copy, checked as it is read (DATA_LOSS for a damaged one).
+absl::StatusOr<std::string> ReadAll(storage::RawAmcReader& stored) {
+  std::string text(static_cast<std::size_t>(stored.size()), '\0');
+  std::size_t done = 0;
+  while (done < text.size()) {
+    MOTIONQ_ASSIGN_OR_RETURN(const std::size_t read,
+                             stored.Read(text.data() + done, text.size() - done));
+    if (read == 0) break;
+    done += read;
+  }
+  text.resize(done);
+  return text;
 }
 
 std::int64_t FileSizeOrZero(const std::string& path) {
@@ -729,18 +744,10 @@ absl::StatusOr<ClipExport> MotionEngine::ExportClip(std::int64_t clip_id, ClipFo
         absl::StrCat("clip ", clip_id, " is a ", ClipFormatName(clip.format),
                      " clip and cannot be exported as ", ClipFormatName(format)));
   }
-  if (!clip.record.has_raw_amc) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "clip ", clip_id, " was stored without its bytes (the server ran with --retain-raw off)"));
-  }
-  auto bytes = store_->OpenRawAmc(clip_id);
-  if (absl::IsNotFound(bytes.status())) {
-    return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
-  }
-  if (!bytes.ok()) return bytes.status();
+  MOTIONQ_ASSIGN_OR_RETURN(storage::RawAmcReader bytes, OpenStoredBytes(clip));
   if (format == clip.format)
-    return ClipExport{std::move(clip), format, ExportBytes(*std::move(bytes))};
-  MOTIONQ_ASSIGN_OR_RETURN(std::string bvh, AmcAsBvh(clip.record, *bytes));
+    return ClipExport{std::move(clip), format, ExportBytes(std::move(bytes))};
+  MOTIONQ_ASSIGN_OR_RETURN(std::string bvh, AmcAsBvh(clip.record, bytes));
   MOTIONQ_ASSIGN_OR_RETURN(const storage::EncodedAmc hashed,
                            storage::EncodeAmc(bvh, /*compress=*/false));
   return ClipExport{std::move(clip), format, ExportBytes(std::move(bvh), hashed.content_hash)};
@@ -749,20 +756,50 @@ absl::StatusOr<ClipExport> MotionEngine::ExportClip(std::int64_t clip_id, ClipFo
 absl::StatusOr<std::string> MotionEngine::AmcAsBvh(const storage::ClipRecord& record,
                                                    storage::RawAmcReader& amc) {
   MOTIONQ_ASSIGN_OR_RETURN(auto skeleton, SkeletonById(record.metadata.skeleton_id));
-  std::string text(static_cast<std::size_t>(amc.size()), '\0');
-  std::size_t done = 0;
-  while (done < text.size()) {
-    MOTIONQ_ASSIGN_OR_RETURN(const std::size_t read,
-                             amc.Read(text.data() + done, text.size() - done));
-    if (read == 0) break;
-    done += read;
-  }
+  MOTIONQ_ASSIGN_OR_RETURN(const std::string text, ReadAll(amc));
   MOTIONQ_ASSIGN_OR_RETURN(
       const Motion motion,
       ParseAmc(text, skeleton->skeleton,
                AmcReaderOptions{.source_name = record.metadata.name, .fps = record.metadata.fps}));
   MOTIONQ_ASSIGN_OR_RETURN(const BvhClip bvh, BvhOfAcclaim(skeleton->skeleton, motion));
   return WriteBvh(bvh.skeleton, bvh.motion);
+}
+
+absl::StatusOr<storage::RawAmcReader> MotionEngine::OpenStoredBytes(const ClipDetails& clip) {
+  const std::int64_t clip_id = clip.record.id;
+  if (!clip.record.has_raw_amc) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "clip ", clip_id, " was stored without its bytes (the server ran with --retain-raw off)"));
+  }
+  auto bytes = store_->OpenRawAmc(clip_id);
+  if (absl::IsNotFound(bytes.status())) {
+    return absl::NotFoundError(absl::StrCat("clip ", clip_id, " not found"));
+  }
+  return bytes;
+}
+
+absl::StatusOr<StickFigures> MotionEngine::GetPoses(std::int64_t clip_id, int count) {
+  if (count < 1 || count > kMaxPoses) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("count must be 1..", kMaxPoses, " poses, got ", count));
+  }
+  MOTIONQ_ASSIGN_OR_RETURN(const ClipDetails clip, GetClip(clip_id, /*with_runs=*/false));
+  MOTIONQ_ASSIGN_OR_RETURN(storage::RawAmcReader bytes, OpenStoredBytes(clip));
+  MOTIONQ_ASSIGN_OR_RETURN(const std::string text, ReadAll(bytes));
+  const std::string& name = clip.record.metadata.name;
+  if (clip.format == ClipFormat::kBvh) {
+    MOTIONQ_ASSIGN_OR_RETURN(const BvhClip bvh, ParseBvh(text, {.source_name = name}));
+    MOTIONQ_ASSIGN_OR_RETURN(const BodyPartMap map, MapBvhJoints(bvh.skeleton));
+    return StickFiguresOf(bvh.skeleton, bvh.motion, map,
+                          EvenlySpacedFrames(bvh.motion.frame_count(), count));
+  }
+  MOTIONQ_ASSIGN_OR_RETURN(auto skeleton, SkeletonById(clip.record.metadata.skeleton_id));
+  MOTIONQ_ASSIGN_OR_RETURN(
+      const Motion motion,
+      ParseAmc(text, skeleton->skeleton,
+               AmcReaderOptions{.source_name = name, .fps = clip.record.metadata.fps}));
+  return StickFiguresOf(skeleton->skeleton, motion, CmuBodyPartMap(),
+                        EvenlySpacedFrames(motion.frame_count(), count));
 }
 
 ExportBytes::ExportBytes(storage::RawAmcReader stored)

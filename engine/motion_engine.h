@@ -47,6 +47,7 @@
 #include "core/histogram_distance.h"
 #include "core/quantization.h"
 #include "core/skeleton.h"
+#include "core/stick_figures.h"
 #include "engine/internal/amc_encoding_thread.h"
 #include "search/clip_index.h"
 #include "search/query.h"
@@ -89,6 +90,9 @@ struct ResolvedSkeleton {
   std::string name() const;  // the ASF's :name, a BVH's root joint
   int channel_count() const;
 };
+
+// The most poses GetPoses draws in one call.
+inline constexpr int kMaxPoses = 64;
 
 struct ActiveCodebook {
   std::int64_t version = 0;
@@ -311,6 +315,9 @@ class MotionEngine {
   // the clip was stored without its bytes (retain_raw_amc off); INVALID_ARGUMENT for a BVH clip
   // as AMC; DATA_LOSS for a damaged stored copy.
   absl::StatusOr<ClipExport> ExportClip(std::int64_t clip_id, ClipFormat format);
+  // Stick figures of a stored clip at `count` evenly spaced frames (1..kMaxPoses), from its
+  // stored bytes. Errors as ExportClip; INVALID_ARGUMENT for a count outside the range.
+  absl::StatusOr<StickFigures> GetPoses(std::int64_t clip_id, int count);
   // A consistent copy of the database taken while everything else goes on (MotionStore::
   // Snapshot; no writer lock is held). `keep_going` may stop it between steps.
   absl::StatusOr<std::unique_ptr<storage::DatabaseSnapshot>> Backup(
@@ -339,6 +346,8 @@ class MotionEngine {
                               int* requantized_count);
   absl::Status ReloadIndexLocked();
   absl::StatusOr<ClipFormat> FormatOf(const storage::ClipRecord& record);
+  // The clip's stored copy: FAILED_PRECONDITION when it was stored without its bytes.
+  absl::StatusOr<storage::RawAmcReader> OpenStoredBytes(const ClipDetails& clip);
   // The stored AMC clip `amc` converted to BVH text.
   absl::StatusOr<std::string> AmcAsBvh(const storage::ClipRecord& record,
                                        storage::RawAmcReader& amc);

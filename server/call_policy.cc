@@ -11,6 +11,7 @@ constexpr CallPolicy kCallPolicies[] = {
     {"/motionq.v1.IngestService/DeleteClip", Role::kWrite, false},
     {"/motionq.v1.IngestService/ExportClip", Role::kRead, false},
     {"/motionq.v1.IngestService/GetSkeleton", Role::kRead, false},
+    {"/motionq.v1.IngestService/GetPoses", Role::kRead, false},
     {"/motionq.v1.QueryService/SearchById", Role::kRead, false},
     {"/motionq.v1.QueryService/SearchByExample", Role::kRead, true},
     {"/motionq.v1.QueryService/FindSegments", Role::kRead, false},

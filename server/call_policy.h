@@ -4,7 +4,8 @@
 // tests/server/auth_test.cc checks that the table names every method of the three services.
 //
 //   read:  QueryService (all: SearchById, SearchByExample, FindSegments,
-//          FindSegmentsByExample), IngestService.GetClip, .ListClips, .ExportClip, .GetSkeleton
+//          FindSegmentsByExample), IngestService.GetClip, .ListClips, .ExportClip, .GetSkeleton,
+//          .GetPoses
 //   write: IngestService.RegisterSkeleton, .UploadClip, .DeleteClip, AdminService (all, Backup
 //          included: a backup is the whole database, stats describe it)
 //

@@ -95,6 +95,13 @@ grpc::Status GuardedIngestService::GetSkeleton(grpc::ServerContext* context,
                  [&] { return inner_.GetSkeleton(context, request, response); });
 }
 
+grpc::Status GuardedIngestService::GetPoses(grpc::ServerContext* context,
+                                            const v1::GetPosesRequest* request,
+                                            v1::GetPosesResponse* response) {
+  return Guarded(context, guards_, "/motionq.v1.IngestService/GetPoses",
+                 [&] { return inner_.GetPoses(context, request, response); });
+}
+
 grpc::ServerUnaryReactor* GuardedQueryService::SearchById(grpc::CallbackServerContext* context,
                                                           const v1::SearchByIdRequest* request,
                                                           v1::SearchResponse* response) {

@@ -115,6 +115,19 @@ grpc::Status IngestServiceImpl::GetSkeleton(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
+grpc::Status IngestServiceImpl::GetPoses(grpc::ServerContext* context,
+                                         const v1::GetPosesRequest* request,
+                                         v1::GetPosesResponse* response) {
+  constexpr int kDefaultPoses = 8;
+  const int count = request->count() == 0
+                        ? kDefaultPoses
+                        : static_cast<int>(std::min<uint32_t>(request->count(), INT32_MAX));
+  auto figures = engine_.GetPoses(request->clip_id(), count);
+  if (!figures.ok()) return ToGrpcStatus(figures.status());
+  ToProto(*figures, response);
+  return grpc::Status::OK;
+}
+
 grpc::Status IngestServiceImpl::DeleteClip(grpc::ServerContext* context,
                                            const v1::DeleteClipRequest* request,
                                            v1::DeleteClipResponse* response) {

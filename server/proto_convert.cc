@@ -284,4 +284,39 @@ v1::ClipFormat ClipFormatToProto(engine::ClipFormat format) {
   return v1::CLIP_FORMAT_UNSPECIFIED;
 }
 
+void ToProto(const StickFigures& figures, v1::GetPosesResponse* proto) {
+  for (const StickFigures::Joint& joint : figures.joints) {
+    v1::PoseJoint* out = proto->add_joints();
+    out->set_name(joint.name);
+    out->set_parent(joint.parent);
+    if (joint.part) {
+      switch (*joint.part) {
+        case BodyPart::kTorso:
+          out->set_part(v1::BODY_PART_TORSO);
+          break;
+        case BodyPart::kArms:
+          out->set_part(v1::BODY_PART_ARMS);
+          break;
+        case BodyPart::kLegs:
+          out->set_part(v1::BODY_PART_LEGS);
+          break;
+        case BodyPart::kIgnored:
+          break;
+      }
+    }
+  }
+  proto->set_up_axis(static_cast<uint32_t>(figures.up_axis));
+  proto->set_up_negative(figures.up_sign < 0);
+  const std::size_t joint_count = figures.joints.size();
+  for (std::size_t f = 0; f < figures.frames.size(); ++f) {
+    v1::Pose* pose = proto->add_poses();
+    pose->set_frame(static_cast<uint32_t>(figures.frames[f]));
+    pose->set_seconds(figures.fps > 0 ? figures.frames[f] / figures.fps : 0);
+    for (std::size_t j = 0; j < joint_count; ++j) {
+      const Eigen::Vector3d& position = figures.positions[f * joint_count + j];
+      for (int axis = 0; axis < 3; ++axis) pose->add_positions(static_cast<float>(position[axis]));
+    }
+  }
+}
+
 }  // namespace motionq::server

@@ -11,9 +11,11 @@
 
 #include "absl/status/statusor.h"
 #include "core/histogram_distance.h"
+#include "core/stick_figures.h"
 #include "core/symbol.h"
 #include "engine/motion_engine.h"
 #include "motionq/v1/common.pb.h"
+#include "motionq/v1/ingest.pb.h"
 #include "motionq/v1/query.pb.h"
 #include "search/clip_index.h"
 #include "search/query.h"
@@ -45,6 +47,7 @@ absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptio
 absl::StatusOr<search::SegmentSearchOptions> SegmentOptionsFromProto(
     const v1::SegmentOptions& options);
 void ToProto(const engine::SegmentResult& result, v1::FindSegmentsResponse* proto);
+void ToProto(const StickFigures& figures, v1::GetPosesResponse* proto);
 
 // Page tokens are the decimal id of the last clip of the previous page; "" is the start.
 std::string PageTokenOf(std::int64_t after_id);

@@ -17,6 +17,7 @@ struct PlotFlags {
   int64_t id = 0;
   std::string out;
   std::string matches;  // a `find --json` output; empty: no marks
+  int poses = 0;        // stick figures above the timeline; 0: none
 };
 
 // The matches in `path` (the JSON `find --json` prints) that lie in clip `id`, labelled by
@@ -60,6 +61,12 @@ int RunPlot(CommandContext& context, const PlotFlags& flags) {
   if (!stats.ok()) return ReportError(context, absl::StrCat("plot ", id), stats.status());
 
   client::ClipPlot plot = ClipPlotOf(*response, &*stats);
+  if (flags.poses > 0) {
+    absl::StatusOr<v1::GetPosesResponse> poses =
+        context.client.GetPoses(id, static_cast<uint32_t>(flags.poses));
+    if (!poses.ok()) return ReportError(context, absl::StrCat("plot ", id), poses.status());
+    plot.poses = PoseStripOf(*poses);
+  }
   if (!flags.matches.empty()) {
     absl::StatusOr<std::vector<client::TimeMark>> marks = ReadMatchMarks(flags.matches, id);
     if (!marks.ok()) return ReportError(context, absl::StrCat("plot ", id), marks.status());
@@ -73,12 +80,14 @@ int RunPlot(CommandContext& context, const PlotFlags& flags) {
                              {"out", out_path},
                              {"runs", plot.runs.size()},
                              {"bars", client::kSymbolCount},
-                             {"marks", plot.marks.size()}})
+                             {"marks", plot.marks.size()},
+                             {"poses", plot.poses.poses.size()}})
                 << "\n";
   } else {
     context.out << "wrote " << out_path << " (" << plot.runs.size() << " runs, "
                 << client::kSymbolCount << " histogram bars";
     if (!flags.matches.empty()) context.out << ", " << plot.marks.size() << " matches marked";
+    if (flags.poses > 0) context.out << ", " << plot.poses.poses.size() << " poses";
     context.out << ")\n";
   }
   return kExitOk;
@@ -90,16 +99,20 @@ Command PlotCommand() {
   return {
       .name = "plot",
       .brief = "draw a clip's symbol timeline and histogram as SVG",
-      .usage = "plot ID --out FILE.svg [--matches FIND.json]",
+      .usage = "plot ID --out FILE.svg [--poses N] [--matches FIND.json]",
       .summary =
           "Draws a stored clip as SVG: its symbol timeline (time on x, one colour "
           "per symbol) above its 8-bin symbol histogram, with name, label and "
-          "duration. With --matches, the clip's matches in a saved `motionq find --json` "
+          "duration. With --poses N, N stick figures evenly spaced in time, front and side "
+          "view, body parts in their symbols' colours, above the timeline. With --matches, the "
+          "clip's matches in a saved `motionq find --json` "
           "result are marked on the timeline with their ranks.",
       .declare = [](CLI::App& app) -> CommandRunner {
         auto flags = std::make_shared<PlotFlags>();
         AddInteger(app, "ID", &flags->id, 1, INT64_MAX, "ID", "the clip's id")->required();
         AddText(app, "-o,--out", &flags->out, "FILE.svg", "where to write the picture")->required();
+        AddInteger(app, "--poses", &flags->poses, 0, 64, "N",
+                   "draw N stick-figure poses above the timeline (from the stored clip)");
         AddText(app, "--matches", &flags->matches, "FILE.json",
                 "mark this clip's matches from the output of find --json");
         return [flags](CommandContext& context) { return RunPlot(context, *flags); };

@@ -26,6 +26,24 @@ client::HistogramBins HistogramBinsOf(const v1::Histogram& histogram) {
   return bins;
 }
 
+client::PoseStrip PoseStripOf(const v1::GetPosesResponse& poses) {
+  client::PoseStrip strip;
+  for (const v1::PoseJoint& joint : poses.joints()) {
+    const int part = joint.part() == v1::BODY_PART_UNSPECIFIED ? -1 : joint.part() - 1;
+    strip.joints.push_back({.parent = joint.parent(), .part = part});
+  }
+  strip.up_axis = poses.up_axis() < 3 ? static_cast<int>(poses.up_axis()) : 1;
+  strip.up_negative = poses.up_negative();
+  for (const v1::Pose& pose : poses.poses()) {
+    client::PoseStrip::Pose& out = strip.poses.emplace_back();
+    out.seconds = pose.seconds();
+    for (int i = 0; i + 2 < pose.positions_size(); i += 3) {
+      out.positions.push_back({pose.positions(i), pose.positions(i + 1), pose.positions(i + 2)});
+    }
+  }
+  return strip;
+}
+
 client::ClipPlot ClipPlotOf(const v1::GetClipResponse& response,
                             const v1::GetStatsResponse* stats) {
   const v1::ClipSummary& clip = response.clip();

@@ -36,6 +36,9 @@ std::string ByteSizeText(uint64_t bytes);
 // quantized by another version, or without `stats`, is drawn with its windows spread evenly.
 client::ClipPlot ClipPlotOf(const v1::GetClipResponse& clip, const v1::GetStatsResponse* stats);
 
+// The poses as a picture's strip; joints beyond a pose's positions are left out of that pose.
+client::PoseStrip PoseStripOf(const v1::GetPosesResponse& poses);
+
 // One line of compact JSON; bytes that are not UTF-8 become U+FFFD, non-finite numbers null.
 std::string JsonText(const Json& json);
 // {"null": 0.04, "T": 0, ...}

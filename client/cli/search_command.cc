@@ -45,12 +45,27 @@ void PrintJson(CommandContext& context, const v1::SearchResponse& response,
   context.out << JsonText(json) << "\n";
 }
 
-absl::Status WriteSvg(const v1::SearchResponse& response, const std::string& query_name,
-                      const std::string& path) {
+// Stick figures of a stored clip for its panel; none, with a note on `err`, when the server
+// cannot give them (a clip stored without its bytes).
+client::PoseStrip PanelPoses(CommandContext& context, int64_t clip_id) {
+  constexpr uint32_t kPanelPoses = 4;
+  absl::StatusOr<v1::GetPosesResponse> poses = context.client.GetPoses(clip_id, kPanelPoses);
+  if (!poses.ok()) {
+    context.err << "motionq: no poses for clip " << clip_id << ": " << poses.status().message()
+                << "\n";
+    return {};
+  }
+  return PoseStripOf(*poses);
+}
+
+// `query_id` 0: the query is an example, not stored, and its panel has no poses.
+absl::Status WriteSvg(CommandContext& context, const v1::SearchResponse& response,
+                      const std::string& query_name, int64_t query_id, const std::string& path) {
   client::HistogramPanel query{
       .title = absl::StrCat("query ", query_name),
       .subtitle = absl::StrCat(MetricName(response.metric()), ", ", response.hits_size(), " hits"),
-      .bins = HistogramBinsOf(response.query_histogram())};
+      .bins = HistogramBinsOf(response.query_histogram()),
+      .poses = query_id > 0 ? PanelPoses(context, query_id) : client::PoseStrip{}};
   std::vector<client::HistogramPanel> hits;
   int rank = 0;
   for (const v1::SearchHit& hit : response.hits()) {
@@ -58,7 +73,8 @@ absl::Status WriteSvg(const v1::SearchResponse& response, const std::string& que
         {.title = absl::StrFormat("#%d %s", ++rank, hit.name()),
          .subtitle = absl::StrFormat("id %d  %s  d=%.4f", hit.clip_id(),
                                      hit.label().empty() ? "-" : hit.label(), hit.distance()),
-         .bins = HistogramBinsOf(hit.histogram())});
+         .bins = HistogramBinsOf(hit.histogram()),
+         .poses = PanelPoses(context, hit.clip_id())});
   }
   return WriteFile(path, client::RenderSearchSvg(query, hits));
 }
@@ -124,7 +140,8 @@ int RunSearch(CommandContext& context, const SearchFlags& flags) {
       if (query_clip.ok())
         picture_name = absl::StrCat(query_clip->clip().name(), " (clip ", id, ")");
     }
-    const absl::Status written = WriteSvg(*response, picture_name, svg_path);
+    const absl::Status written =
+        WriteSvg(context, *response, picture_name, by_id ? id : 0, svg_path);
     if (!written.ok()) return ReportError(context, "search --svg", written);
   }
   if (context.json) {
@@ -179,7 +196,8 @@ Command SearchCommand() {
             AddSwitch(app, "--include-self", &flags->include_self,
                       "with --id: let the query clip itself be a hit");
             AddText(app, "--svg", &flags->svg, "FILE",
-                    "also draw the query's histogram beside each hit's");
+                    "also draw the query's histogram beside each hit's, with four poses of each "
+                    "stored clip");
             return [flags](CommandContext& context) { return RunSearch(context, *flags); };
           }};
 }

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 
 #include "tests/client/cli_test_util.h"
 #include "tests/client/svg_test_util.h"
@@ -256,6 +257,37 @@ TEST_F(CliTest, FindLocatesAPartOfAClipAndCountsItsMatchesInOneClip) {
             2);
 }
 
+TEST_F(CliTest, PlotPosesDrawsStickFiguresInBothViewsWithTheBodyPartsColours) {
+  const std::string svg = (dir_->path() / "poses.svg").string();
+  const Value plotted = RunJson({"plot", "3", "--out", svg, "--poses", "5"});
+  EXPECT_EQ(Member(plotted, "poses").number_value(), 5);
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(svg.c_str()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
+  const auto poses = FindByClass(doc.RootElement(), "g", "pose");
+  ASSERT_EQ(poses.size(), 10u);
+  std::set<std::string> parts;
+  const std::size_t bones = FindByClass(poses[0], "line", "bone").size();
+  EXPECT_GT(bones, 20u);  // CMU's skeleton: 30 rig joints and tips
+  for (const auto* pose : poses) {
+    EXPECT_EQ(FindByClass(pose, "line", "bone").size(), bones);
+    for (const auto* bone : FindByClass(pose, "line", "bone"))
+      parts.insert(bone->Attribute("data-part"));
+  }
+  EXPECT_EQ(parts, (std::set<std::string>{"torso", "arms", "legs"}));
+  EXPECT_EQ(Run({"plot", "3", "--out", svg, "--poses", "65"}).exit_code, 2);
+}
+
+TEST_F(CliTest, SearchSvgDrawsPosesOfTheQueryAndOfEachHit) {
+  const std::string svg = (dir_->path() / "search_poses.svg").string();
+  const CliResult result = Run({"search", "--id", "1", "-k", "2", "--svg", svg});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(svg.c_str()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
+  const auto panels = FindByClass(doc.RootElement(), "g", "histogram");
+  ASSERT_EQ(panels.size(), 3u);
+  for (const auto* panel : panels) EXPECT_EQ(FindByClass(panel, "g", "pose").size(), 4u);
+}
+
 TEST_F(CliTest, PlotMarksTheClipsMatchesFromASavedFindResult) {
   const CliResult find =
       Run({"find", "--id", "3", "--from", "1", "--to", "3", "-k", "5", "--json"});
@@ -453,6 +485,11 @@ TEST_F(CliMutationTest, BvhUploadSearchAndListingGoThroughTheBvhFlag) {
   const Value& hit = Member(result, "hits").list_value().values(0);
   EXPECT_EQ(Member(hit, "name").string_value(), "01_01.bvh");  // the stored copy, at distance 0
   EXPECT_EQ(Member(hit, "distance").number_value(), 0);
+  // A BVH clip has poses too.
+  const std::string bvh_svg = (dir_.path() / "bvh.svg").string();
+  const CliResult plotted = Run({"plot", "2", "--out", bvh_svg, "--poses", "3", "--json"});
+  ASSERT_EQ(plotted.exit_code, 0) << plotted.err;
+  EXPECT_EQ(Member(ParseJson(plotted.out), "poses").number_value(), 3);
   // Segment search takes a BVH example too: the stored copy, from its start, at distance 0.
   const CliResult find = Run({"find", "--bvh", TestDataPath("bvh/01_01.bvh"), "-k", "1", "--json"});
   ASSERT_EQ(find.exit_code, 0) << find.err;

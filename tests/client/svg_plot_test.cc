@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "tests/client/svg_test_util.h"
 
 namespace motionq::client {
@@ -101,13 +105,79 @@ TEST(SvgPlotTest, EscapesNamesAndStaysWellFormed) {
   EXPECT_EQ(FindByClass(doc.RootElement(), "rect", "bar").size(), 8u);
 }
 
+// A root, a head above it and an arm reaching out along x and z, standing, then crouching.
+PoseStrip ThreeJointStrip() {
+  PoseStrip strip;
+  strip.joints = {{-1, 0}, {0, 0}, {0, 1}};
+  strip.poses = {{0.0, {{0, 10, 0}, {0, 20, 0}, {8, 15, 4}}},
+                 {0.5, {{0, 5, 0}, {0, 15, 0}, {8, 10, 4}}}};
+  return strip;
+}
+
+TEST(SvgPlotTest, ClipPictureDrawsEachPoseInFrontAndSideViewAboveTheTimeline) {
+  ClipPlot plot = WalkPlot();
+  const std::string without_poses = RenderClipSvg(plot);
+  plot.poses = ThreeJointStrip();
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(RenderClipSvg(plot).c_str()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
+  const auto poses = FindByClass(doc.RootElement(), "g", "pose");
+  ASSERT_EQ(poses.size(), 4u);  // two poses, two views
+  double lowest_pose_y = 0;
+  for (const auto* pose : poses) {
+    const auto bones = FindByClass(pose, "line", "bone");
+    ASSERT_EQ(bones.size(), 2u);  // one per joint with a parent
+    EXPECT_STREQ(bones[0]->Attribute("data-part"), "torso");
+    EXPECT_STREQ(bones[1]->Attribute("data-part"), "arms");
+    // Up is up: the head's end of the neck is drawn above the root's.
+    EXPECT_LT(bones[0]->DoubleAttribute("y2"), bones[0]->DoubleAttribute("y1"));
+    for (const char* y : {"y1", "y2"}) {
+      lowest_pose_y = std::max(lowest_pose_y, bones[0]->DoubleAttribute(y));
+    }
+  }
+  const std::string front = poses[0]->Attribute("data-view");
+  EXPECT_EQ(front, "front");
+  // The front row, then the side row, each in time order.
+  EXPECT_STREQ(poses[1]->Attribute("data-view"), "front");
+  EXPECT_STREQ(poses[2]->Attribute("data-view"), "side");
+  // Front view: the arm goes along x (8 units right); side view: along z (4 units), at the
+  // same scale, so half as far.
+  const auto front_arm = FindByClass(poses[0], "line", "bone")[1];
+  const auto side_arm = FindByClass(poses[2], "line", "bone")[1];
+  const double front_dx = front_arm->DoubleAttribute("x2") - front_arm->DoubleAttribute("x1");
+  const double side_dx = side_arm->DoubleAttribute("x2") - side_arm->DoubleAttribute("x1");
+  EXPECT_GT(front_dx, 0);
+  EXPECT_NEAR(side_dx, front_dx / 2, 0.02);
+  EXPECT_DOUBLE_EQ(poses[1]->DoubleAttribute("data-seconds"), 0.5);
+  EXPECT_DOUBLE_EQ(poses[3]->DoubleAttribute("data-seconds"), 0.5);
+  // The timeline is drawn below the poses.
+  for (const auto* run : FindByClass(doc.RootElement(), "rect", "run")) {
+    EXPECT_GT(run->DoubleAttribute("y"), lowest_pose_y);
+  }
+  EXPECT_EQ(without_poses.find("class=\"pose\""), std::string::npos);
+}
+
+TEST(SvgPlotTest, SearchPanelsDrawTheirPosesWhenGiven) {
+  HistogramPanel query{"query", "chi2", {1, 0, 0, 0, 0, 0, 0, 0}, ThreeJointStrip()};
+  std::vector<HistogramPanel> hits = {
+      {"#1 a", "walk", {1, 0, 0, 0, 0, 0, 0, 0}, {}},
+      {"#2 b", "walk", {1, 0, 0, 0, 0, 0, 0, 0}, ThreeJointStrip()}};
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(RenderSearchSvg(query, hits).c_str()), tinyxml2::XML_SUCCESS);
+  const auto panels = FindByClass(doc.RootElement(), "g", "histogram");
+  ASSERT_EQ(panels.size(), 3u);
+  EXPECT_EQ(FindByClass(panels[0], "g", "pose").size(), 2u);  // front view only
+  EXPECT_EQ(FindByClass(panels[1], "g", "pose").size(), 0u);
+  EXPECT_EQ(FindByClass(panels[2], "g", "pose").size(), 2u);
+}
+
 TEST(SvgPlotTest, SearchPictureHasAQueryPanelAndOnePanelPerHitWithQueryMarkers) {
-  const HistogramPanel query{"query 07_01.amc", "chi2", {0.1, 0, 0, 0.6, 0, 0, 0.2, 0.1}};
+  const HistogramPanel query{"query 07_01.amc", "chi2", {0.1, 0, 0, 0.6, 0, 0, 0.2, 0.1}, {}};
   std::vector<HistogramPanel> hits;
   for (int i = 0; i < 5; ++i) {
     hits.push_back({"#" + std::to_string(i + 1) + " clip",
                     "walk",
-                    {0, 0.1 * i, 0, 0.5, 0, 0, 0.4 - 0.1 * i, 0.1}});
+                    {0, 0.1 * i, 0, 0.5, 0, 0, 0.4 - 0.1 * i, 0.1},
+                    {}});
   }
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.Parse(RenderSearchSvg(query, hits).c_str()), tinyxml2::XML_SUCCESS);

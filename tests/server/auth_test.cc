@@ -173,7 +173,7 @@ TEST_F(AuthServerTest, TheCallPolicyTableNamesEveryMethodOnce) {
 
 TEST_F(AuthServerTest, EveryMethodRefusesMissingOrUnknownTokens) {
   const std::vector<std::string> methods = AllMethods();
-  ASSERT_EQ(methods.size(), 14u);
+  ASSERT_EQ(methods.size(), 15u);
   for (const std::string& method : methods) {
     grpc::Status status = testing::RawCall(channel_, method, "");
     EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAUTHENTICATED) << method;

@@ -118,6 +118,65 @@ TEST(BackupExportRetentionTest, ClipsStoredWithoutTheirBytesCannotBeExported) {
   EXPECT_THAT(status.error_message(), HasSubstr("--retain-raw"));
 }
 
+grpc::Status GetPoses(TestServer& server, std::int64_t clip_id, std::uint32_t count,
+                      v1::GetPosesResponse* response) {
+  grpc::ClientContext context;
+  v1::GetPosesRequest request;
+  request.set_clip_id(clip_id);
+  request.set_count(count);
+  return server.ingest().GetPoses(&context, request, response);
+}
+
+TEST_F(BackupExportTest, GetPosesGivesEvenlySpacedFiguresOfTheStoredClip) {
+  const std::int64_t id = Upload(server_, "07_01.amc", kSampleClips[0]);
+  v1::GetPosesResponse poses;
+  const grpc::Status status = GetPoses(server_, id, 5, &poses);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(poses.poses_size(), 5);
+  EXPECT_EQ(poses.poses(0).frame(), 0u);
+  EXPECT_EQ(poses.poses(4).frame(), 315u);  // 07_01.amc has 316 frames
+  EXPECT_DOUBLE_EQ(poses.poses(4).seconds(), 315 / 120.0);
+  EXPECT_EQ(poses.up_axis(), 1u);
+  EXPECT_FALSE(poses.up_negative());
+  std::map<v1::BodyPart, int> parts;
+  for (int j = 0; j < poses.joints_size(); ++j) {
+    EXPECT_LT(poses.joints(j).parent(), j);
+    ++parts[poses.joints(j).part()];
+  }
+  EXPECT_EQ(poses.joints(0).parent(), -1);
+  EXPECT_GT(parts[v1::BODY_PART_TORSO], 0);
+  EXPECT_GT(parts[v1::BODY_PART_ARMS], 0);
+  EXPECT_GT(parts[v1::BODY_PART_LEGS], 0);
+  EXPECT_EQ(parts[v1::BODY_PART_UNSPECIFIED], 0);
+  for (const v1::Pose& pose : poses.poses()) {
+    EXPECT_EQ(pose.positions_size(), 3 * poses.joints_size());
+  }
+  // The walk moves: the root is elsewhere at the end.
+  EXPECT_NE(poses.poses(0).positions(2), poses.poses(4).positions(2));
+
+  v1::GetPosesResponse defaults;
+  ASSERT_TRUE(GetPoses(server_, id, 0, &defaults).ok());
+  EXPECT_EQ(defaults.poses_size(), 8);
+  v1::GetPosesResponse refused;
+  const grpc::Status too_many = GetPoses(server_, id, 65, &refused);
+  EXPECT_EQ(too_many.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(too_many.error_message(), HasSubstr("1..64"));
+  EXPECT_EQ(GetPoses(server_, id + 100, 4, &refused).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST(BackupExportRetentionTest, ClipsStoredWithoutTheirBytesHaveNoPoses) {
+  spdlog::set_level(spdlog::level::warn);
+  TempDir dir;
+  ServerOptions options = TestServerOptions((dir.path() / "motionq.db").string());
+  options.engine.retain_raw_amc = false;
+  TestServer server(options);
+  const std::int64_t id = Upload(server, "07_01.amc", kSampleClips[0]);
+  v1::GetPosesResponse poses;
+  const grpc::Status status = GetPoses(server, id, 4, &poses);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(status.error_message(), HasSubstr("--retain-raw"));
+}
+
 TEST_F(BackupExportTest, GetSkeletonReturnsTheRegisteredAsfText) {
   const std::int64_t id = Upload(server_, "16_35.amc", kSampleClips[3]);
   grpc::ClientContext get_context;
