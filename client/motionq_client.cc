@@ -275,11 +275,11 @@ absl::StatusOr<v1::GetSkeletonResponse> Client::GetSkeleton(int64_t skeleton_id)
   return ResponseOr(std::move(status), std::move(response));
 }
 
-absl::StatusOr<v1::GetPosesResponse> Client::GetPoses(int64_t clip_id, uint32_t count) {
+absl::StatusOr<v1::StickFigures> Client::GetPoses(int64_t clip_id, uint32_t count) {
   v1::GetPosesRequest request;
   request.set_clip_id(clip_id);
   request.set_count(count);
-  v1::GetPosesResponse response;
+  v1::StickFigures response;
   absl::Status status = CallWithRetries(options_, /*retryable=*/true, [&](auto& context) {
     return ToAbslStatus(ingest_->GetPoses(&context, request, &response));
   });

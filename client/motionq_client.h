@@ -77,7 +77,7 @@ class Client {
                                               const std::string& path);
   absl::StatusOr<v1::GetSkeletonResponse> GetSkeleton(int64_t skeleton_id);
   // `count` 0 asks for the server's default (8).
-  absl::StatusOr<v1::GetPosesResponse> GetPoses(int64_t clip_id, uint32_t count);
+  absl::StatusOr<v1::StickFigures> GetPoses(int64_t clip_id, uint32_t count);
   // Writes a consistent copy of the server's database to the file `path`, verified and put in
   // place the same way. Returns the header (what the copy holds).
   absl::StatusOr<v1::BackupHeader> Backup(const std::string& path);

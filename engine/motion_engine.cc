@@ -75,6 +75,18 @@ absl::StatusOr<std::string> ReadAll(storage::RawAmcReader& stored) {
   return text;
 }
 
+// `count` stick figures of `motion` (frames of `skeleton`), parts placed as the features place
+// them.
+absl::StatusOr<StickFigures> FiguresOf(const ResolvedSkeleton& skeleton, const Motion& motion,
+                                       int count) {
+  const std::vector<int> frames = EvenlySpacedFrames(motion.frame_count(), count);
+  if (skeleton.format == ClipFormat::kBvh) {
+    MOTIONQ_ASSIGN_OR_RETURN(const BodyPartMap map, MapBvhJoints(skeleton.bvh));
+    return StickFiguresOf(skeleton.bvh, motion, map, frames);
+  }
+  return StickFiguresOf(skeleton.skeleton, motion, CmuBodyPartMap(), frames);
+}
+
 std::int64_t FileSizeOrZero(const std::string& path) {
   std::error_code error;
   const auto size = std::filesystem::file_size(path, error);
@@ -213,6 +225,8 @@ absl::StatusOr<AssembledClip> ClipAssembler::Finish() {
   clip.features = *std::move(features);
   if (encoding_ != nullptr) {
     MOTIONQ_ASSIGN_OR_RETURN(clip.amc, encoding_->Finish());
+  } else {
+    clip.motion = std::move(motion);
   }
   return clip;
 }
@@ -577,6 +591,10 @@ absl::StatusOr<SearchResult> MotionEngine::SearchByExample(const AssembledClip& 
                            Search({quantized.histogram, normalised, quantized.symbols},
                                   std::nullopt, params, codebook->version));
   result.query_runs = quantized.runs;
+  if (params.query_poses > 0) {
+    MOTIONQ_ASSIGN_OR_RETURN(result.query_poses,
+                             FiguresOf(*example.skeleton, example.motion, params.query_poses));
+  }
   return result;
 }
 
@@ -787,19 +805,16 @@ absl::StatusOr<StickFigures> MotionEngine::GetPoses(std::int64_t clip_id, int co
   MOTIONQ_ASSIGN_OR_RETURN(storage::RawAmcReader bytes, OpenStoredBytes(clip));
   MOTIONQ_ASSIGN_OR_RETURN(const std::string text, ReadAll(bytes));
   const std::string& name = clip.record.metadata.name;
-  if (clip.format == ClipFormat::kBvh) {
-    MOTIONQ_ASSIGN_OR_RETURN(const BvhClip bvh, ParseBvh(text, {.source_name = name}));
-    MOTIONQ_ASSIGN_OR_RETURN(const BodyPartMap map, MapBvhJoints(bvh.skeleton));
-    return StickFiguresOf(bvh.skeleton, bvh.motion, map,
-                          EvenlySpacedFrames(bvh.motion.frame_count(), count));
-  }
   MOTIONQ_ASSIGN_OR_RETURN(auto skeleton, SkeletonById(clip.record.metadata.skeleton_id));
+  if (skeleton->format == ClipFormat::kBvh) {
+    MOTIONQ_ASSIGN_OR_RETURN(const BvhClip bvh, ParseBvh(text, {.source_name = name}));
+    return FiguresOf(*skeleton, bvh.motion, count);
+  }
   MOTIONQ_ASSIGN_OR_RETURN(
       const Motion motion,
       ParseAmc(text, skeleton->skeleton,
                AmcReaderOptions{.source_name = name, .fps = clip.record.metadata.fps}));
-  return StickFiguresOf(skeleton->skeleton, motion, CmuBodyPartMap(),
-                        EvenlySpacedFrames(motion.frame_count(), count));
+  return FiguresOf(*skeleton, motion, count);
 }
 
 ExportBytes::ExportBytes(storage::RawAmcReader stored)

@@ -108,6 +108,7 @@ struct AssembledClip {
   int frame_count = 0;
   FeatureMatrix features;
   QuantizedClip quantized;  // under `codebook`
+  Motion motion;            // the frames, for an example only (not started for storage)
 };
 
 class MotionEngine;
@@ -178,6 +179,7 @@ struct ClipListing {
 struct SearchParams {
   search::SearchOptions options;  // SearchById sets `exclude` from include_self
   bool include_self = false;      // SearchById only
+  int query_poses = 0;            // SearchByExample only: 0..kMaxPoses stick figures of the query
 };
 
 struct SearchResult {
@@ -185,6 +187,7 @@ struct SearchResult {
   Histogram query_histogram{};
   std::vector<SymbolRun> query_runs;
   std::vector<search::SearchHit> hits;
+  std::optional<StickFigures> query_poses;  // as SearchParams::query_poses asked
 };
 
 // The part of a stored clip a segment search uses as its query; unset bounds mean the clip's

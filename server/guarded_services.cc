@@ -97,7 +97,7 @@ grpc::Status GuardedIngestService::GetSkeleton(grpc::ServerContext* context,
 
 grpc::Status GuardedIngestService::GetPoses(grpc::ServerContext* context,
                                             const v1::GetPosesRequest* request,
-                                            v1::GetPosesResponse* response) {
+                                            v1::StickFigures* response) {
   return Guarded(context, guards_, "/motionq.v1.IngestService/GetPoses",
                  [&] { return inner_.GetPoses(context, request, response); });
 }

@@ -60,7 +60,7 @@ class GuardedIngestService final : public v1::IngestService::Service {
   grpc::Status GetSkeleton(grpc::ServerContext* context, const v1::GetSkeletonRequest* request,
                            v1::GetSkeletonResponse* response) override;
   grpc::Status GetPoses(grpc::ServerContext* context, const v1::GetPosesRequest* request,
-                        v1::GetPosesResponse* response) override;
+                        v1::StickFigures* response) override;
 
  private:
   v1::IngestService::Service& inner_;

@@ -117,7 +117,7 @@ grpc::Status IngestServiceImpl::GetSkeleton(grpc::ServerContext* context,
 
 grpc::Status IngestServiceImpl::GetPoses(grpc::ServerContext* context,
                                          const v1::GetPosesRequest* request,
-                                         v1::GetPosesResponse* response) {
+                                         v1::StickFigures* response) {
   constexpr int kDefaultPoses = 8;
   const int count = request->count() == 0
                         ? kDefaultPoses

@@ -38,7 +38,7 @@ class IngestServiceImpl final : public v1::IngestService::Service {
   grpc::Status GetSkeleton(grpc::ServerContext* context, const v1::GetSkeletonRequest* request,
                            v1::GetSkeletonResponse* response) override;
   grpc::Status GetPoses(grpc::ServerContext* context, const v1::GetPosesRequest* request,
-                        v1::GetPosesResponse* response) override;
+                        v1::StickFigures* response) override;
 
  private:
   engine::MotionEngine& engine_;

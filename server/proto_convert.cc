@@ -69,6 +69,7 @@ void ToProto(const engine::SearchResult& result, const engine::SearchParams& par
   proto->set_rerank(RerankToProto(params.options.rerank));
   proto->set_codebook_version(result.codebook_version);
   ToProto(result.query_runs, proto->mutable_query_symbols());
+  if (result.query_poses) ToProto(*result.query_poses, proto->mutable_query_poses());
 }
 
 Tags TagsFromProto(const google::protobuf::RepeatedPtrField<v1::Tag>& tags) {
@@ -170,6 +171,15 @@ absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptio
   search.filter = IndexFilterFromProto(options.filter());
   params.include_self = options.include_self();
   return params;
+}
+
+absl::Status SetQueryPoses(std::uint32_t query_poses, engine::SearchParams& params) {
+  if (query_poses > engine::kMaxPoses) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("query_poses must be 0..", engine::kMaxPoses, ", not ", query_poses));
+  }
+  params.query_poses = static_cast<int>(query_poses);
+  return absl::OkStatus();
 }
 
 absl::StatusOr<search::SegmentSearchOptions> SegmentOptionsFromProto(
@@ -284,7 +294,7 @@ v1::ClipFormat ClipFormatToProto(engine::ClipFormat format) {
   return v1::CLIP_FORMAT_UNSPECIFIED;
 }
 
-void ToProto(const StickFigures& figures, v1::GetPosesResponse* proto) {
+void ToProto(const StickFigures& figures, v1::StickFigures* proto) {
   for (const StickFigures::Joint& joint : figures.joints) {
     v1::PoseJoint* out = proto->add_joints();
     out->set_name(joint.name);

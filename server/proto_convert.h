@@ -15,7 +15,6 @@
 #include "core/symbol.h"
 #include "engine/motion_engine.h"
 #include "motionq/v1/common.pb.h"
-#include "motionq/v1/ingest.pb.h"
 #include "motionq/v1/query.pb.h"
 #include "search/clip_index.h"
 #include "search/query.h"
@@ -41,13 +40,15 @@ v1::Rerank RerankToProto(search::Rerank rerank);
 
 // Defaults and caps applied: top_k 0 -> 10, at most 1000.
 absl::StatusOr<engine::SearchParams> SearchParamsFromProto(const v1::SearchOptions& options);
+// ExampleMetadata.query_poses into `params`; INVALID_ARGUMENT above engine::kMaxPoses.
+absl::Status SetQueryPoses(std::uint32_t query_poses, engine::SearchParams& params);
 
 // Defaults and caps applied: top_k and matches_per_clip 0 -> 10, at most 1000; zero ratios and
 // band -> the library defaults. INVALID_ARGUMENT naming the field for a value out of range.
 absl::StatusOr<search::SegmentSearchOptions> SegmentOptionsFromProto(
     const v1::SegmentOptions& options);
 void ToProto(const engine::SegmentResult& result, v1::FindSegmentsResponse* proto);
-void ToProto(const StickFigures& figures, v1::GetPosesResponse* proto);
+void ToProto(const StickFigures& figures, v1::StickFigures* proto);
 
 // Page tokens are the decimal id of the last clip of the previous page; "" is the start.
 std::string PageTokenOf(std::int64_t after_id);

@@ -37,7 +37,7 @@ grpc::Status QueryServiceImpl::SearchByExample(
     auto parsed = SearchParamsFromProto(metadata.options());
     if (!parsed.ok()) return parsed.status();
     params = *std::move(parsed);
-    return absl::OkStatus();
+    return SetQueryPoses(metadata.query_poses(), params);
   };
   auto example = internal::ReceiveClip<v1::SearchByExampleRequest>(
       context, stream, engine_, /*for_storage=*/false, &metadata, check_options);

@@ -62,7 +62,7 @@ int RunPlot(CommandContext& context, const PlotFlags& flags) {
 
   client::ClipPlot plot = ClipPlotOf(*response, &*stats);
   if (flags.poses > 0) {
-    absl::StatusOr<v1::GetPosesResponse> poses =
+    absl::StatusOr<v1::StickFigures> poses =
         context.client.GetPoses(id, static_cast<uint32_t>(flags.poses));
     if (!poses.ok()) return ReportError(context, absl::StrCat("plot ", id), poses.status());
     plot.poses = PoseStripOf(*poses);

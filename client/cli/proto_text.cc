@@ -26,7 +26,7 @@ client::HistogramBins HistogramBinsOf(const v1::Histogram& histogram) {
   return bins;
 }
 
-client::PoseStrip PoseStripOf(const v1::GetPosesResponse& poses) {
+client::PoseStrip PoseStripOf(const v1::StickFigures& poses) {
   client::PoseStrip strip;
   for (const v1::PoseJoint& joint : poses.joints()) {
     const int part = joint.part() == v1::BODY_PART_UNSPECIFIED ? -1 : joint.part() - 1;

@@ -37,7 +37,7 @@ std::string ByteSizeText(uint64_t bytes);
 client::ClipPlot ClipPlotOf(const v1::GetClipResponse& clip, const v1::GetStatsResponse* stats);
 
 // The poses as a picture's strip; joints beyond a pose's positions are left out of that pose.
-client::PoseStrip PoseStripOf(const v1::GetPosesResponse& poses);
+client::PoseStrip PoseStripOf(const v1::StickFigures& poses);
 
 // One line of compact JSON; bytes that are not UTF-8 become U+FFFD, non-finite numbers null.
 std::string JsonText(const Json& json);

@@ -45,11 +45,12 @@ void PrintJson(CommandContext& context, const v1::SearchResponse& response,
   context.out << JsonText(json) << "\n";
 }
 
+constexpr uint32_t kPanelPoses = 4;
+
 // Stick figures of a stored clip for its panel; none, with a note on `err`, when the server
 // cannot give them (a clip stored without its bytes).
 client::PoseStrip PanelPoses(CommandContext& context, int64_t clip_id) {
-  constexpr uint32_t kPanelPoses = 4;
-  absl::StatusOr<v1::GetPosesResponse> poses = context.client.GetPoses(clip_id, kPanelPoses);
+  absl::StatusOr<v1::StickFigures> poses = context.client.GetPoses(clip_id, kPanelPoses);
   if (!poses.ok()) {
     context.err << "motionq: no poses for clip " << clip_id << ": " << poses.status().message()
                 << "\n";
@@ -58,14 +59,14 @@ client::PoseStrip PanelPoses(CommandContext& context, int64_t clip_id) {
   return PoseStripOf(*poses);
 }
 
-// `query_id` 0: the query is an example, not stored, and its panel has no poses.
+// `query_id` 0: the query is an example, not stored; its poses came with the response.
 absl::Status WriteSvg(CommandContext& context, const v1::SearchResponse& response,
                       const std::string& query_name, int64_t query_id, const std::string& path) {
   client::HistogramPanel query{
       .title = absl::StrCat("query ", query_name),
       .subtitle = absl::StrCat(MetricName(response.metric()), ", ", response.hits_size(), " hits"),
       .bins = HistogramBinsOf(response.query_histogram()),
-      .poses = query_id > 0 ? PanelPoses(context, query_id) : client::PoseStrip{}};
+      .poses = query_id > 0 ? PanelPoses(context, query_id) : PoseStripOf(response.query_poses())};
   std::vector<client::HistogramPanel> hits;
   int rank = 0;
   for (const v1::SearchHit& hit : response.hits()) {
@@ -127,6 +128,7 @@ int RunSearch(CommandContext& context, const SearchFlags& flags) {
       return ReportError(context, "search", described);
     }
     *metadata.mutable_options() = options;
+    if (!flags.svg.empty()) metadata.set_query_poses(kPanelPoses);
     response = context.client.SearchByExample(metadata, flags.example.clip_path());
   }
   if (!response.ok()) return ReportError(context, "search", response.status());

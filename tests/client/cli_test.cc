@@ -286,6 +286,16 @@ TEST_F(CliTest, SearchSvgDrawsPosesOfTheQueryAndOfEachHit) {
   const auto panels = FindByClass(doc.RootElement(), "g", "histogram");
   ASSERT_EQ(panels.size(), 3u);
   for (const auto* panel : panels) EXPECT_EQ(FindByClass(panel, "g", "pose").size(), 4u);
+
+  // An example query is not stored: its poses come with the search's answer.
+  const CliResult by_example = Run({"search", "--asf", TestDataPath("07.asf"), "--amc",
+                                    TestDataPath("07_01.amc"), "-k", "1", "--svg", svg});
+  ASSERT_EQ(by_example.exit_code, 0) << by_example.err;
+  tinyxml2::XMLDocument example_doc;
+  ASSERT_EQ(example_doc.LoadFile(svg.c_str()), tinyxml2::XML_SUCCESS);
+  const auto example_panels = FindByClass(example_doc.RootElement(), "g", "histogram");
+  ASSERT_EQ(example_panels.size(), 2u);
+  EXPECT_EQ(FindByClass(example_panels[0], "g", "pose").size(), 4u);
 }
 
 TEST_F(CliTest, PlotMarksTheClipsMatchesFromASavedFindResult) {

@@ -119,7 +119,7 @@ TEST(BackupExportRetentionTest, ClipsStoredWithoutTheirBytesCannotBeExported) {
 }
 
 grpc::Status GetPoses(TestServer& server, std::int64_t clip_id, std::uint32_t count,
-                      v1::GetPosesResponse* response) {
+                      v1::StickFigures* response) {
   grpc::ClientContext context;
   v1::GetPosesRequest request;
   request.set_clip_id(clip_id);
@@ -129,7 +129,7 @@ grpc::Status GetPoses(TestServer& server, std::int64_t clip_id, std::uint32_t co
 
 TEST_F(BackupExportTest, GetPosesGivesEvenlySpacedFiguresOfTheStoredClip) {
   const std::int64_t id = Upload(server_, "07_01.amc", kSampleClips[0]);
-  v1::GetPosesResponse poses;
+  v1::StickFigures poses;
   const grpc::Status status = GetPoses(server_, id, 5, &poses);
   ASSERT_TRUE(status.ok()) << status.error_message();
   ASSERT_EQ(poses.poses_size(), 5);
@@ -154,10 +154,10 @@ TEST_F(BackupExportTest, GetPosesGivesEvenlySpacedFiguresOfTheStoredClip) {
   // The walk moves: the root is elsewhere at the end.
   EXPECT_NE(poses.poses(0).positions(2), poses.poses(4).positions(2));
 
-  v1::GetPosesResponse defaults;
+  v1::StickFigures defaults;
   ASSERT_TRUE(GetPoses(server_, id, 0, &defaults).ok());
   EXPECT_EQ(defaults.poses_size(), 8);
-  v1::GetPosesResponse refused;
+  v1::StickFigures refused;
   const grpc::Status too_many = GetPoses(server_, id, 65, &refused);
   EXPECT_EQ(too_many.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(too_many.error_message(), HasSubstr("1..64"));
@@ -171,7 +171,7 @@ TEST(BackupExportRetentionTest, ClipsStoredWithoutTheirBytesHaveNoPoses) {
   options.engine.retain_raw_amc = false;
   TestServer server(options);
   const std::int64_t id = Upload(server, "07_01.amc", kSampleClips[0]);
-  v1::GetPosesResponse poses;
+  v1::StickFigures poses;
   const grpc::Status status = GetPoses(server, id, 4, &poses);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
   EXPECT_THAT(status.error_message(), HasSubstr("--retain-raw"));

@@ -157,6 +157,32 @@ TEST_F(ServerTest, SearchByExampleFindsTheStoredClipFirstAtDistanceZero) {
   EXPECT_EQ(server_.ClipCount(), std::size(kSampleClips));  // searching stored nothing
 }
 
+TEST_F(ServerTest, SearchByExampleReturnsTheExamplesPosesWhenAsked) {
+  UploadSamples();
+  v1::ExampleMetadata metadata;
+  metadata.set_asf_text(ReadTestData("07.asf"));
+  metadata.set_query_poses(3);
+  v1::SearchResponse response;
+  grpc::Status status =
+      SearchByExample(server_.query(), metadata, ReadTestData("07_01.amc"), &response, 5000);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(response.query_poses().poses_size(), 3);
+  EXPECT_EQ(response.query_poses().poses(2).frame(), 315u);
+  EXPECT_EQ(response.query_poses().poses(0).positions_size(),
+            3 * response.query_poses().joints_size());
+
+  // Without asking, none; more than 64 is refused before the search.
+  metadata.set_query_poses(0);
+  ASSERT_TRUE(
+      SearchByExample(server_.query(), metadata, ReadTestData("07_01.amc"), &response, 5000).ok());
+  EXPECT_EQ(response.query_poses().poses_size(), 0);
+  metadata.set_query_poses(65);
+  status = SearchByExample(server_.query(), metadata, ReadTestData("07_01.amc"), &response, 5000);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(status.error_message().find("query_poses must be 0..64"), std::string::npos)
+      << status.error_message();
+}
+
 TEST_F(ServerTest, SearchByIdReturnsAClipOfTheSameCategoryFirst) {
   const auto ids = UploadSamples();
   for (const char* name : {"07_01.amc", "09_01.amc"}) {
