@@ -62,56 +62,79 @@ void Summarise(std::span<const Symbol> clip, SymbolBlocks& blocks) {
   }
 }
 
-void DistancesTo(const FeaturePoint& point, const FeatureBlocks& blocks, float* out) {
-  const std::size_t count = blocks.lo[0].size();
-  for (std::size_t b = 0; b < count; ++b) {
-    float squared = 0;
-    for (int d = 0; d < 3; ++d) {
-      const float outside =
-          std::max(std::max(blocks.lo[d][b] - point[d], point[d] - blocks.hi[d][b]), 0.0f);
-      squared += outside * outside;
-    }
-    out[b] = std::sqrt(squared);
+// The query coordinate-major, so that the loops over its windows run on vectors.
+struct QueryColumns {
+  std::vector<float> x[3];
+};
+QueryColumns ColumnsOf(std::span<const FeaturePoint> query) {
+  QueryColumns columns;
+  for (int d = 0; d < 3; ++d) {
+    columns.x[d].resize(query.size());
+    for (std::size_t i = 0; i < query.size(); ++i) columns.x[d][i] = query[i][d];
+  }
+  return columns;
+}
+QueryColumns ColumnsOf(std::span<const Symbol>) { return {}; }
+
+void DistancesTo(const FeatureBlocks& blocks, std::size_t b, std::span<const FeaturePoint>,
+                 const QueryColumns& columns, float* __restrict out) {
+  const float lo0 = blocks.lo[0][b], lo1 = blocks.lo[1][b], lo2 = blocks.lo[2][b];
+  const float hi0 = blocks.hi[0][b], hi1 = blocks.hi[1][b], hi2 = blocks.hi[2][b];
+  const float* __restrict q0 = columns.x[0].data();
+  const float* __restrict q1 = columns.x[1].data();
+  const float* __restrict q2 = columns.x[2].data();
+  const std::size_t n = columns.x[0].size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float o0 = std::max(std::max(lo0 - q0[i], q0[i] - hi0), 0.0f);
+    const float o1 = std::max(std::max(lo1 - q1[i], q1[i] - hi1), 0.0f);
+    const float o2 = std::max(std::max(lo2 - q2[i], q2[i] - hi2), 0.0f);
+    out[i] = std::sqrt(o0 * o0 + o1 * o1 + o2 * o2);
   }
 }
-void DistancesTo(Symbol point, const SymbolBlocks& blocks, float* out) {
-  for (std::size_t b = 0; b < blocks.present.size(); ++b) {
+void DistancesTo(const SymbolBlocks& blocks, std::size_t b, std::span<const Symbol> query,
+                 const QueryColumns&, float* out) {
+  for (std::size_t i = 0; i < query.size(); ++i) {
     float nearest = std::numeric_limits<float>::infinity();
     for (int s = 0; s < kSymbolCount; ++s) {
       if (blocks.present[b] >> s & 1) {
-        nearest = std::min(nearest, LocalCost(point, static_cast<Symbol>(s)));
+        nearest = std::min(nearest, LocalCost(query[i], static_cast<Symbol>(s)));
       }
     }
-    out[b] = nearest;
+    out[i] = nearest;
   }
 }
 
 template <typename Point>
 using BlocksOf = std::conditional_t<std::is_same_v<Point, Symbol>, SymbolBlocks, FeatureBlocks>;
 
-// distances[i * blocks + b]: query window i's distance to block b of `clip`; returns the number
-// of blocks.
+// Appends to `distances`, block-major, every query window's distance to each block of `clip`:
+// distances[start + b * n + i] for block b and query window i. Returns the number of blocks.
 template <typename Point>
-int BlockDistances(std::span<const Point> query, std::span<const Point> clip,
-                   BlocksOf<Point>& summaries, std::vector<float>& distances) {
+int BlockDistances(std::span<const Point> query, const QueryColumns& columns,
+                   std::span<const Point> clip, BlocksOf<Point>& summaries,
+                   std::vector<float>& distances) {
   Summarise(clip, summaries);
   const std::size_t blocks = (clip.size() + kBlockWindows - 1) / kBlockWindows;
-  distances.resize(query.size() * blocks);
-  for (std::size_t i = 0; i < query.size(); ++i) {
-    DistancesTo(query[i], summaries, distances.data() + i * blocks);
+  const std::size_t start = distances.size();
+  distances.resize(start + blocks * query.size());
+  for (std::size_t b = 0; b < blocks; ++b) {
+    DistancesTo(summaries, b, query, columns, distances.data() + start + b * query.size());
   }
   return static_cast<int>(blocks);
 }
 
 // Sum over query windows of the distance to the nearest block of blocks [first, last]: at most
-// the cost of any alignment of the query with windows of those blocks.
-double NearestBlockCost(const std::vector<float>& distances, int n, int blocks, int first,
-                        int last) {
-  double sum = 0;
-  for (int i = 0; i < n; ++i) {
-    const float* row = distances.data() + static_cast<std::size_t>(i) * blocks;
-    sum += *std::min_element(row + first, row + last + 1);
+// the cost of any alignment of the query with windows of those blocks. `nearest` is scratch.
+double NearestBlockCost(std::span<const float> distances, int n, int first, int last,
+                        std::vector<float>& nearest) {
+  const float* row = distances.data() + static_cast<std::size_t>(first) * n;
+  nearest.assign(row, row + n);
+  for (int b = first + 1; b <= last; ++b) {
+    row = distances.data() + static_cast<std::size_t>(b) * n;
+    for (int i = 0; i < n; ++i) nearest[i] = std::min(nearest[i], row[i]);
   }
+  double sum = 0;
+  for (int i = 0; i < n; ++i) sum += nearest[i];
   return sum;
 }
 
@@ -176,7 +199,7 @@ class ClipMatcher {
   // Offers the clip's greedy matches that can enter `top`.
   // `block_distances`: BlockDistances of the clip (unused when exhaustive).
   void Match(const std::shared_ptr<const IndexedClipInfo>& clip,
-             const std::vector<float>& block_distances, TopMatches& top) {
+             std::span<const float> block_distances, TopMatches& top) {
     clip_ = SequenceOf<Point>(*clip);
     m_ = static_cast<int>(clip_.size());
     if (m_ < band_.min_length) return;
@@ -198,8 +221,8 @@ class ClipMatcher {
       const int clip_blocks = (m_ + kBlockWindows - 1) / kBlockWindows;
       const int reach = (kBlockWindows + band_.max_length - 2) / kBlockWindows;
       for (int b = 0; b < blocks; ++b) {
-        const double cost = NearestBlockCost(block_distances, n_, clip_blocks, b,
-                                             std::min(clip_blocks - 1, b + reach));
+        const double cost = NearestBlockCost(block_distances, n_, b,
+                                             std::min(clip_blocks - 1, b + reach), nearest_);
         if (Prunes(cost / (n_ + band_.max_length), kFloatMargin, threshold)) {
           open_[b] = false;
           stats_.starts_pruned += std::min(starts, (b + 1) * kBlockWindows) - b * kBlockWindows;
@@ -425,6 +448,7 @@ class ClipMatcher {
   double pass_threshold_ = kInfinity;  // +infinity: no pass for this clip
   double pass_slack_ = 0;
   std::vector<double> previous_, current_;
+  std::vector<float> nearest_;  // NearestBlockCost's scratch
 };
 
 template <typename Point>
@@ -437,9 +461,14 @@ std::vector<SegmentMatch> Search(std::span<const Point> query,
                                                    options.max_length_ratio, options.band_fraction);
   // (bound, index into clips): visited from the lowest bound up.
   std::vector<std::pair<double, std::size_t>> order;
-  std::vector<std::vector<float>> block_distances(clips.size());
+  // Clip c's BlockDistances are block_distances[offset[c], offset[c + 1]).
+  std::vector<float> block_distances;
+  std::vector<std::size_t> offset(clips.size() + 1, 0);
+  const QueryColumns columns = ColumnsOf(query);
   BlocksOf<Point> summaries;
+  std::vector<float> nearest;
   for (std::size_t c = 0; c < clips.size(); ++c) {
+    offset[c] = block_distances.size();
     const IndexedClipInfo& clip = *clips[c];
     const std::span<const Point> sequence = SequenceOf<Point>(clip);
     if (sequence.empty() || !options.filter.Matches(clip)) continue;
@@ -448,11 +477,14 @@ std::vector<SegmentMatch> Search(std::span<const Point> query,
     double bound = 0;
     if (pruning == Pruning::kBounds) {
       const int longest = std::min<int>(band.max_length, static_cast<int>(sequence.size()));
-      const int blocks = BlockDistances(query, sequence, summaries, block_distances[c]);
-      bound = NearestBlockCost(block_distances[c], n, blocks, 0, blocks - 1) / (n + longest);
+      const int blocks = BlockDistances(query, columns, sequence, summaries, block_distances);
+      bound = NearestBlockCost(std::span<const float>(block_distances).subspan(offset[c]), n, 0,
+                               blocks - 1, nearest) /
+              (n + longest);
     }
     order.emplace_back(bound, c);
   }
+  offset[clips.size()] = block_distances.size();
   std::sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
     return a.first < b.first ||
            (a.first == b.first && clips[a.second]->clip_id < clips[b.second]->clip_id);
@@ -465,7 +497,10 @@ std::vector<SegmentMatch> Search(std::span<const Point> query,
       stats.clips_pruned += static_cast<std::int64_t>(order.size() - at);
       break;
     }
-    matcher.Match(clips[order[at].second], block_distances[order[at].second], top);
+    const std::size_t c = order[at].second;
+    matcher.Match(
+        clips[c],
+        std::span<const float>(block_distances).subspan(offset[c], offset[c + 1] - offset[c]), top);
   }
   return top.Take();
 }
