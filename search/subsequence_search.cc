@@ -45,7 +45,20 @@ absl::StatusOr<std::vector<SegmentMatch>> FindSegments(
     const SearchQuery& query, std::span<const std::shared_ptr<const IndexedClipInfo>> clips,
     const SegmentSearchOptions& options, SegmentSearchStats* stats) {
   if (absl::Status status = ValidateSegmentSearch(query, options); !status.ok()) return status;
-  return internal::SearchSegments(query, clips, options, internal::Pruning::kBounds, stats);
+  std::vector<SegmentMatch> matches =
+      internal::SearchSegments(query, clips, options, internal::Pruning::kBounds, stats);
+  if (options.cut_at_distance_jump) CutAtDistanceJump(matches);
+  return matches;
+}
+
+void CutAtDistanceJump(std::vector<SegmentMatch>& matches) {
+  for (std::size_t i = 1; i < matches.size(); ++i) {
+    const double before = matches[i - 1].distance;
+    if (before > 0 && matches[i].distance > kRepetitionJump * before) {
+      matches.resize(i);
+      return;
+    }
+  }
 }
 
 }  // namespace motionq::search

@@ -24,6 +24,12 @@
 // clip's matches, ordered by (distance, clip id, first window). It is exact: the same as
 // computing every sub-range's distance and selecting as above (tests/search prove it).
 //
+// Repetitions: with cut_at_distance_jump, the result ends before its first jump in distance,
+// the first match more than kRepetitionJump times as far as the one before it (a match at
+// distance 0, such as the query's own place, is no reference). The matches of one repeated
+// motion lie close together and the rest of the clip well above them, so searching one clip
+// this way counts the repetitions without a threshold chosen beforehand.
+//
 // Work: clips are visited from the lowest nearest-point bound up (every query window costs at
 // least its distance to the nearest point of the clip, here of a box of 32 windows); a clip
 // whose bound exceeds the current k-th distance is skipped. In a clip, a reverse open-end DTW
@@ -54,6 +60,7 @@ inline constexpr double kDefaultMinLengthRatio = 0.5;
 inline constexpr double kDefaultMaxLengthRatio = 2.0;
 inline constexpr double kMaxLengthRatioLimit = 10.0;
 inline constexpr int kDefaultMatchesPerClip = 10;
+inline constexpr double kRepetitionJump = 1.5;
 
 struct SegmentSearchOptions {
   int k = 10;                                     // 1..kMaxK
@@ -63,6 +70,7 @@ struct SegmentSearchOptions {
   double max_length_ratio = kDefaultMaxLengthRatio;               // [1, kMaxLengthRatioLimit]
   double band_fraction = kDefaultBand;                            // [0, 1]
   double max_distance = std::numeric_limits<double>::infinity();  // matches above are dropped
+  bool cut_at_distance_jump = false;  // end the result before its first jump (above)
   IndexFilter filter;
   // When set, only this clip is searched (counting a motion's repetitions in it).
   std::optional<std::int64_t> clip_id;
@@ -89,6 +97,9 @@ struct SegmentSearchStats {
 absl::Status ValidateSegmentSearch(const SearchQuery& query, const SegmentSearchOptions& options);
 
 // Searches `clips` (the filter is applied here). The query's spans must outlive the call.
+// Drops the matches from the first jump in distance on (above); `matches` in result order.
+void CutAtDistanceJump(std::vector<SegmentMatch>& matches);
+
 absl::StatusOr<std::vector<SegmentMatch>> FindSegments(
     const SearchQuery& query, std::span<const std::shared_ptr<const IndexedClipInfo>> clips,
     const SegmentSearchOptions& options, SegmentSearchStats* stats = nullptr);

@@ -234,6 +234,7 @@ absl::StatusOr<search::SegmentSearchOptions> SegmentOptionsFromProto(
   }
   segments.filter = IndexFilterFromProto(options.filter());
   if (options.within_clip_id() != 0) segments.clip_id = options.within_clip_id();
+  segments.cut_at_distance_jump = options.cut_at_distance_jump();
   return segments;
 }
 

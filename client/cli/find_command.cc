@@ -110,6 +110,8 @@ int RunFind(CommandContext& context, const FindFlags& flags) {
   options.set_max_length(flags.max_length);
   if (flags.max_distance >= 0) options.set_max_distance(flags.max_distance);
   options.set_within_clip_id(flags.clip);
+  // Counting repetitions: without a threshold the matches end at their first jump in distance.
+  options.set_cut_at_distance_jump(flags.clip > 0 && flags.max_distance < 0);
   *options.mutable_filter() = *filter;
 
   absl::StatusOr<v1::FindSegmentsResponse> response;
@@ -194,7 +196,9 @@ Command FindCommand() {
           "(--asf/--amc or --bvh, not stored). Prints rank, clip, name, start and end in seconds "
           "and "
           "distance, closest first; a clip's matches never overlap. With --clip ID only that "
-          "clip is searched and the repetitions found are counted, in time order.",
+          "clip is searched and the repetitions found are counted, in time order: the matches "
+          "before the first jump in distance (the first more than 1.5 times as far as the one "
+          "before), or those within --max-distance when given.",
       .declare = [](CLI::App& app) -> CommandRunner {
         auto flags = std::make_shared<FindFlags>();
         AddInteger(app, "--id", &flags->id, 1, INT64_MAX, "ID",

@@ -234,7 +234,7 @@ TEST_F(CliTest, FindLocatesAPartOfAClipAndCountsItsMatchesInOneClip) {
   // --clip: that clip only, its matches counted in time order and drawn on its timeline.
   const std::string svg = (dir_->path() / "find.svg").string();
   const CliResult text = Run({"find", "--id", "3", "--from", "1", "--to", "3", "--clip", "3",
-                              "--per-clip", "3", "--svg", svg});
+                              "--per-clip", "3", "--max-distance", "100", "--svg", svg});
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("3 repetitions in clip 3: "), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("1.00-3.00 s"), std::string::npos) << text.out;
@@ -244,6 +244,22 @@ TEST_F(CliTest, FindLocatesAPartOfAClipAndCountsItsMatchesInOneClip) {
   ASSERT_EQ(clips.size(), 1u);
   EXPECT_EQ(FindByClass(clips[0], "g", "mark").size(), 3u);
   EXPECT_FALSE(FindByClass(clips[0], "rect", "run").empty());
+
+  // Without --max-distance the count stops at the first jump in distance (more than 1.5x).
+  const Value all = RunJson(
+      {"find", "--id", "3", "--from", "1", "--to", "3", "--clip", "3", "--max-distance", "100"});
+  const auto& every = Member(all, "matches").list_value().values();
+  std::size_t expected = every.size();
+  for (int i = 1; i < every.size(); ++i) {
+    const double before = Member(every[i - 1], "distance").number_value();
+    if (before > 0 && Member(every[i], "distance").number_value() > 1.5 * before) {
+      expected = i;
+      break;
+    }
+  }
+  const Value cut = RunJson({"find", "--id", "3", "--from", "1", "--to", "3", "--clip", "3"});
+  EXPECT_EQ(Member(cut, "repetitions").number_value(), expected);
+  EXPECT_EQ(Member(cut, "matches").list_value().values_size(), expected);
 
   // A range past the clip's end is the server's INVALID_ARGUMENT; --from with an example is a
   // usage error.

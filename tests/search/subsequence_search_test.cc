@@ -317,6 +317,27 @@ TEST(FindSegmentsTest, FilterAndPerClipLimit) {
                 options));
 }
 
+TEST(CutAtDistanceJumpTest, EndsBeforeTheFirstMatchMoreThanHalfAgainAsFar) {
+  const auto clip = std::make_shared<const IndexedClipInfo>();
+  const auto matches_at = [&](std::vector<double> distances) {
+    std::vector<SegmentMatch> matches;
+    for (double distance : distances) matches.push_back({clip, 0, 0, distance});
+    return matches;
+  };
+  const auto count_after_cut = [&](std::vector<double> distances) {
+    std::vector<SegmentMatch> matches = matches_at(std::move(distances));
+    CutAtDistanceJump(matches);
+    return matches.size();
+  };
+  // The query's own place (0), five repetitions, then the rest of the clip.
+  EXPECT_EQ(count_after_cut({0, 0.06, 0.07, 0.08, 0.09, 0.1, 0.31, 0.33}), 6u);
+  EXPECT_EQ(count_after_cut({0.06, 0.07, 0.08, 0.09, 0.1, 0.31, 0.33}), 5u);
+  EXPECT_EQ(count_after_cut({0.2, 0.3, 0.44}), 3u);  // under 1.5x is no jump
+  EXPECT_EQ(count_after_cut({0.2, 0.31}), 1u);
+  EXPECT_EQ(count_after_cut({0, 0, 0.5}), 3u);  // nothing above 0 to compare with
+  EXPECT_EQ(count_after_cut({}), 0u);
+}
+
 TEST(SubsequenceBandTest, UnionOfTheWholeClipBandsOverTheAllowedLengths) {
   // n = 10, b = 0.2 (2 windows of slack), lengths 5..20.
   const SubsequenceBand band = MakeSubsequenceBand(10, 0.5, 2.0, 0.2);

@@ -228,6 +228,11 @@ TEST_F(SegmentSearchTest, CountsFiveTimeWarpedRepetitionsInOneClip) {
     ASSERT_TRUE(Find(request, &found).ok());
     EXPECT_EQ(found.matches_size(), 5);
   }
+  // Without a threshold, the cut at the first jump in distance counts exactly the five.
+  request.mutable_options()->clear_max_distance();
+  request.mutable_options()->set_cut_at_distance_jump(true);
+  ASSERT_TRUE(Find(request, &found).ok());
+  EXPECT_EQ(found.matches_size(), 5);
 }
 
 TEST_F(SegmentSearchTest, BadRangesAndOptionsAreInvalidArgumentsNamingThem) {
