@@ -86,27 +86,40 @@ std::vector<int> EvenlySpacedFrames(int frame_count, int count) {
   return frames;
 }
 
+namespace {
+
+// The segment (ASF) or joint (BVH) rig joint j stands for; empty for a tip.
+std::string SourceName(const Skeleton& skeleton, const Rig& rig, int j) {
+  const int source = rig.joints[j].source;
+  return source >= 0 ? skeleton.segments[source].name : std::string();
+}
+std::string SourceName(const BvhSkeleton& skeleton, const Rig& rig, int j) {
+  const int source = rig.joints[j].source;
+  return source >= 0 && !skeleton.joints[source].end_site ? skeleton.joints[source].name
+                                                          : std::string();
+}
+
+template <typename SkeletonType>
+absl::StatusOr<StickFigures> FiguresOfSkeleton(const SkeletonType& skeleton, const Motion& motion,
+                                               const BodyPartMap& map,
+                                               const std::vector<int>& frames) {
+  MOTIONQ_ASSIGN_OR_RETURN(const Rig rig, RigOf(skeleton));
+  MOTIONQ_ASSIGN_OR_RETURN(const RigMotion pose, PoseOf(skeleton, rig, motion));
+  return FiguresOf(rig, pose, map, frames, [&](int j) { return SourceName(skeleton, rig, j); });
+}
+
+}  // namespace
+
 absl::StatusOr<StickFigures> StickFiguresOf(const Skeleton& skeleton, const Motion& motion,
                                             const BodyPartMap& map,
                                             const std::vector<int>& frames) {
-  MOTIONQ_ASSIGN_OR_RETURN(const Rig rig, RigOf(skeleton));
-  MOTIONQ_ASSIGN_OR_RETURN(const RigMotion pose, PoseOf(skeleton, rig, motion));
-  return FiguresOf(rig, pose, map, frames, [&](int j) {
-    const int source = rig.joints[j].source;
-    return source >= 0 ? skeleton.segments[source].name : std::string();
-  });
+  return FiguresOfSkeleton(skeleton, motion, map, frames);
 }
 
 absl::StatusOr<StickFigures> StickFiguresOf(const BvhSkeleton& skeleton, const Motion& motion,
                                             const BodyPartMap& map,
                                             const std::vector<int>& frames) {
-  MOTIONQ_ASSIGN_OR_RETURN(const Rig rig, RigOf(skeleton));
-  MOTIONQ_ASSIGN_OR_RETURN(const RigMotion pose, PoseOf(skeleton, rig, motion));
-  return FiguresOf(rig, pose, map, frames, [&](int j) {
-    const int source = rig.joints[j].source;
-    return source >= 0 && !skeleton.joints[source].end_site ? skeleton.joints[source].name
-                                                            : std::string();
-  });
+  return FiguresOfSkeleton(skeleton, motion, map, frames);
 }
 
 }  // namespace motionq

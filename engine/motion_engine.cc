@@ -61,20 +61,6 @@ IndexedClipInfo InfoOf(std::int64_t clip_id, storage::ClipMetadata metadata,
   return info;
 }
 
-// The whole of a stored copy, checked as it is read (DATA_LOSS for a damaged one).
-absl::StatusOr<std::string> ReadAll(storage::RawAmcReader& stored) {
-  std::string text(static_cast<std::size_t>(stored.size()), '\0');
-  std::size_t done = 0;
-  while (done < text.size()) {
-    MOTIONQ_ASSIGN_OR_RETURN(const std::size_t read,
-                             stored.Read(text.data() + done, text.size() - done));
-    if (read == 0) break;
-    done += read;
-  }
-  text.resize(done);
-  return text;
-}
-
 // `count` stick figures of `motion` (frames of `skeleton`), parts placed as the features place
 // them.
 absl::StatusOr<StickFigures> FiguresOf(const ResolvedSkeleton& skeleton, const Motion& motion,
@@ -774,7 +760,7 @@ absl::StatusOr<ClipExport> MotionEngine::ExportClip(std::int64_t clip_id, ClipFo
 absl::StatusOr<std::string> MotionEngine::AmcAsBvh(const storage::ClipRecord& record,
                                                    storage::RawAmcReader& amc) {
   MOTIONQ_ASSIGN_OR_RETURN(auto skeleton, SkeletonById(record.metadata.skeleton_id));
-  MOTIONQ_ASSIGN_OR_RETURN(const std::string text, ReadAll(amc));
+  MOTIONQ_ASSIGN_OR_RETURN(const std::string text, amc.ReadAll());
   MOTIONQ_ASSIGN_OR_RETURN(
       const Motion motion,
       ParseAmc(text, skeleton->skeleton,
@@ -803,7 +789,7 @@ absl::StatusOr<StickFigures> MotionEngine::GetPoses(std::int64_t clip_id, int co
   }
   MOTIONQ_ASSIGN_OR_RETURN(const ClipDetails clip, GetClip(clip_id, /*with_runs=*/false));
   MOTIONQ_ASSIGN_OR_RETURN(storage::RawAmcReader bytes, OpenStoredBytes(clip));
-  MOTIONQ_ASSIGN_OR_RETURN(const std::string text, ReadAll(bytes));
+  MOTIONQ_ASSIGN_OR_RETURN(const std::string text, bytes.ReadAll());
   const std::string& name = clip.record.metadata.name;
   MOTIONQ_ASSIGN_OR_RETURN(auto skeleton, SkeletonById(clip.record.metadata.skeleton_id));
   if (skeleton->format == ClipFormat::kBvh) {

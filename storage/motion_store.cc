@@ -541,16 +541,7 @@ absl::StatusOr<RawAmcReader> MotionStore::OpenRawAmc(std::int64_t clip_id) {
 
 absl::StatusOr<std::string> MotionStore::GetRawAmc(std::int64_t clip_id) {
   MOTIONQ_ASSIGN_OR_RETURN(RawAmcReader reader, OpenRawAmc(clip_id));
-  std::string bytes(static_cast<std::size_t>(reader.size()), '\0');
-  std::size_t got = 0;
-  while (got < bytes.size()) {
-    MOTIONQ_ASSIGN_OR_RETURN(const std::size_t n,
-                             reader.Read(bytes.data() + got, bytes.size() - got));
-    if (n == 0) break;
-    got += n;
-  }
-  if (got != bytes.size()) return absl::InternalError("raw AMC reader stopped early");
-  return bytes;
+  return reader.ReadAll();
 }
 
 absl::StatusOr<ClipPage> MotionStore::ListClips(const ClipFilter& filter, std::int64_t after_id,
@@ -792,10 +783,11 @@ absl::StatusOr<ActiveIndex> MotionStore::LoadActiveIndex() {
           ScopedStatement select,
           // CROSS JOIN keeps clips as the outer loop: one sequential scan of clips plus one
           // primary-key probe into quantizations per clip, and rows already in id order.
-          db.Prepare(absl::StrCat("SELECT ", kClipColumns,
-                                  ", q.histogram, q.runs FROM clips CROSS JOIN quantizations AS q ON "
-                                  "q.clip_id = clips.id AND q.codebook_version = ? "
-                                  "ORDER BY clips.id")));
+          db.Prepare(
+              absl::StrCat("SELECT ", kClipColumns,
+                           ", q.histogram, q.runs FROM clips CROSS JOIN quantizations AS q ON "
+                           "q.clip_id = clips.id AND q.codebook_version = ? "
+                           "ORDER BY clips.id")));
       select->BindInt64(1, *active);
       while (true) {
         MOTIONQ_ASSIGN_OR_RETURN(bool has_row, select->Step());

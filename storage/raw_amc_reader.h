@@ -37,6 +37,9 @@ class RawAmcReader {
   // Writes up to `capacity` (> 0) of the next bytes to `out` and returns how many: fewer than
   // `capacity` only for the last piece, 0 at the end.
   absl::StatusOr<std::size_t> Read(char* out, std::size_t capacity);
+  // All the bytes, read from the start (call it instead of Read). INTERNAL when fewer than
+  // size() come; errors as Read's (DATA_LOSS for a damaged copy).
+  absl::StatusOr<std::string> ReadAll();
 
  private:
   friend class MotionStore;

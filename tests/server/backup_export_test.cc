@@ -102,7 +102,16 @@ TEST_F(BackupExportTest, ExportErrorsHaveTheirCodes) {
   EXPECT_TRUE(bytes.empty());
 }
 
-TEST(BackupExportRetentionTest, ClipsStoredWithoutTheirBytesCannotBeExported) {
+grpc::Status GetPoses(TestServer& server, std::int64_t clip_id, std::uint32_t count,
+                      v1::StickFigures* response) {
+  grpc::ClientContext context;
+  v1::GetPosesRequest request;
+  request.set_clip_id(clip_id);
+  request.set_count(count);
+  return server.ingest().GetPoses(&context, request, response);
+}
+
+TEST(BackupExportRetentionTest, ClipsStoredWithoutTheirBytesCannotBeExportedOrDrawn) {
   spdlog::set_level(spdlog::level::warn);
   TempDir dir;
   ServerOptions options = TestServerOptions((dir.path() / "motionq.db").string());
@@ -116,15 +125,10 @@ TEST(BackupExportRetentionTest, ClipsStoredWithoutTheirBytesCannotBeExported) {
   const grpc::Status status = ExportClip(server.ingest(), request, &header, &bytes);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
   EXPECT_THAT(status.error_message(), HasSubstr("--retain-raw"));
-}
-
-grpc::Status GetPoses(TestServer& server, std::int64_t clip_id, std::uint32_t count,
-                      v1::StickFigures* response) {
-  grpc::ClientContext context;
-  v1::GetPosesRequest request;
-  request.set_clip_id(clip_id);
-  request.set_count(count);
-  return server.ingest().GetPoses(&context, request, response);
+  v1::StickFigures poses;
+  const grpc::Status no_poses = GetPoses(server, id, 4, &poses);
+  EXPECT_EQ(no_poses.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(no_poses.error_message(), HasSubstr("--retain-raw"));
 }
 
 TEST_F(BackupExportTest, GetPosesGivesEvenlySpacedFiguresOfTheStoredClip) {
@@ -162,19 +166,6 @@ TEST_F(BackupExportTest, GetPosesGivesEvenlySpacedFiguresOfTheStoredClip) {
   EXPECT_EQ(too_many.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(too_many.error_message(), HasSubstr("1..64"));
   EXPECT_EQ(GetPoses(server_, id + 100, 4, &refused).error_code(), grpc::StatusCode::NOT_FOUND);
-}
-
-TEST(BackupExportRetentionTest, ClipsStoredWithoutTheirBytesHaveNoPoses) {
-  spdlog::set_level(spdlog::level::warn);
-  TempDir dir;
-  ServerOptions options = TestServerOptions((dir.path() / "motionq.db").string());
-  options.engine.retain_raw_amc = false;
-  TestServer server(options);
-  const std::int64_t id = Upload(server, "07_01.amc", kSampleClips[0]);
-  v1::StickFigures poses;
-  const grpc::Status status = GetPoses(server, id, 4, &poses);
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  EXPECT_THAT(status.error_message(), HasSubstr("--retain-raw"));
 }
 
 TEST_F(BackupExportTest, GetSkeletonReturnsTheRegisteredAsfText) {
