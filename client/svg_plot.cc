@@ -288,9 +288,9 @@ std::string RenderClipSvg(const ClipPlot& clip) {
   constexpr double kPoseHeight = 120, kPoseGap = 16;
   // The poses, when drawn, push everything below them down.
   const double shift = clip.poses.empty() ? 0 : 2 * kPoseHeight + kPoseGap + 48;
-  const double kHeight = 560 + shift;
-  const double kTimelineTop = 104 + shift, kTimelineHeight = 56;
-  const double kHistogramTop = 300 + shift, kHistogramHeight = 200;
+  constexpr double kTimelineHeight = 56, kHistogramHeight = 200;
+  const double height = 560 + shift;
+  const double timeline_top = 104 + shift, histogram_top = 300 + shift;
 
   const double fps = clip.fps > 0 ? clip.fps : 120;
   const double duration = clip.frame_count / fps;
@@ -300,7 +300,7 @@ std::string RenderClipSvg(const ClipPlot& clip) {
   std::string svg;
   const std::string title =
       clip.label.empty() ? clip.name : absl::StrCat(clip.name, " (", clip.label, ")");
-  OpenSvg(svg, kWidth, kHeight, title);
+  OpenSvg(svg, kWidth, height, title);
   Text(svg, kLeft, 34, "title", clip.name);
   std::string subtitle = clip.label.empty() ? "no label" : absl::StrCat("label: ", clip.label);
   absl::StrAppendFormat(&subtitle, "   |   %d frames at %g fps = %.2f s   |   %d windows",
@@ -317,24 +317,24 @@ std::string RenderClipSvg(const ClipPlot& clip) {
     absl::StrAppend(&svg, "</g>\n");
   }
   Text(svg, kLeft, 92 + shift, "heading", "Symbol timeline");
-  const double axis_y = Timeline(svg, clip, kLeft, kTimelineTop, kPlotWidth, kTimelineHeight);
+  const double axis_y = Timeline(svg, clip, kLeft, timeline_top, kPlotWidth, kTimelineHeight);
   Legend(svg, kLeft, axis_y + 64, kPlotWidth / kSymbolCount);
 
-  Text(svg, kLeft, kHistogramTop - 24, "heading", "Symbol histogram");
+  Text(svg, kLeft, histogram_top - 24, "heading", "Symbol histogram");
   const double top = HistogramTop(*std::max_element(clip.histogram.begin(), clip.histogram.end()));
   const double tick_step = top <= 0.3 ? 0.05 : 0.1;
   for (double v = 0; v <= top + 1e-9; v += tick_step) {
-    const double y = kHistogramTop + kHistogramHeight * (1 - v / top);
+    const double y = histogram_top + kHistogramHeight * (1 - v / top);
     Line(svg, kLeft, y, kLeft + kPlotWidth, y, "grid");
     Text(svg, kLeft - 8, y + 4, "tick", absl::StrFormat("%.0f%%", v * 100), "end");
   }
   absl::StrAppend(&svg, "<g class=\"histogram\">\n");
-  Bars(svg, kLeft, kHistogramTop, kPlotWidth, kHistogramHeight, top, clip.histogram, nullptr,
+  Bars(svg, kLeft, histogram_top, kPlotWidth, kHistogramHeight, top, clip.histogram, nullptr,
        /*value_labels=*/true, 13);
   absl::StrAppend(&svg, "</g>\n");
-  Line(svg, kLeft, kHistogramTop, kLeft, kHistogramTop + kHistogramHeight, "axis");
+  Line(svg, kLeft, histogram_top, kLeft, histogram_top + kHistogramHeight, "axis");
   absl::StrAppend(&svg, "<text class=\"tick\" transform=\"translate(18 ",
-                  Num(kHistogramTop + kHistogramHeight / 2),
+                  Num(histogram_top + kHistogramHeight / 2),
                   ") rotate(-90)\" text-anchor=\"middle\">fraction of windows</text>\n");
   absl::StrAppend(&svg, "</svg>\n");
   return svg;
@@ -346,12 +346,12 @@ std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<Histo
   constexpr double kHeaderHeight = 92, kPoseHeight = 80;
   bool any_poses = !query.poses.empty();
   for (const HistogramPanel& hit : hits) any_poses = any_poses || !hit.poses.empty();
-  const double kPanelHeight = kBarsPanelHeight + (any_poses ? kPoseHeight + 16 : 0);
+  const double panel_height = kBarsPanelHeight + (any_poses ? kPoseHeight + 16 : 0);
   const int panel_count = 1 + static_cast<int>(hits.size());
   const int columns = std::min(kColumns, panel_count);
   const int rows = (panel_count + kColumns - 1) / kColumns;
   const double width = std::max(2 * kMargin + columns * kPanelWidth + (columns - 1) * kGap, 640.0);
-  const double height = kHeaderHeight + rows * (kPanelHeight + kGap) + kMargin;
+  const double height = kHeaderHeight + rows * (panel_height + kGap) + kMargin;
 
   double largest = *std::max_element(query.bins.begin(), query.bins.end());
   for (const HistogramPanel& hit : hits) {
@@ -371,10 +371,10 @@ std::string RenderSearchSvg(const HistogramPanel& query, const std::vector<Histo
   for (int p = 0; p < panel_count; ++p) {
     const HistogramPanel& panel = p == 0 ? query : hits[p - 1];
     const double x = kMargin + (p % kColumns) * (kPanelWidth + kGap);
-    const double y = kHeaderHeight + (p / kColumns) * (kPanelHeight + kGap);
+    const double y = kHeaderHeight + (p / kColumns) * (panel_height + kGap);
     absl::StrAppend(&svg, "<g class=\"histogram", p == 0 ? " query" : " hit", "\" data-panel=\"", p,
                     "\">\n<rect class=\"panel\" x=\"", Num(x), "\" y=\"", Num(y), "\" width=\"",
-                    Num(kPanelWidth), "\" height=\"", Num(kPanelHeight), "\" fill=\"",
+                    Num(kPanelWidth), "\" height=\"", Num(panel_height), "\" fill=\"",
                     p == 0 ? "#fff8e6" : "#fafafa", "\" stroke=\"", p == 0 ? "#e0a000" : "#cccccc",
                     "\"/>\n");
     // Long clip names are cut so that they stay inside the panel.
