@@ -344,7 +344,7 @@ class ClipMatcher {
     }
     // Each row's cells form one chain of dependent operations from right to left; kWave rows run
     // together, row i - r lagging r columns behind row i, so that their chains overlap.
-    constexpr int kWave = 4;
+    constexpr int kWave = 8;
     for (int top = n_ - 2; top >= 0; top -= kWave) {
       const int rows = std::min(kWave, top + 1);
       double right_of[kWave];
