@@ -61,6 +61,19 @@ IndexedClipInfo InfoOf(std::int64_t clip_id, storage::ClipMetadata metadata,
   return info;
 }
 
+// An example as the index holds clips under `codebook`: its normalised features and its
+// quantization, redone when the codebook switched while the example streamed in.
+struct ExampleUnderCodebook {
+  std::vector<FeaturePoint> normalised;
+  QuantizedClip quantized;
+};
+ExampleUnderCodebook UnderCodebook(const AssembledClip& example, const ActiveCodebook& codebook) {
+  return {search::ToFeaturePoints(codebook.codebook.Normalise(example.features)),
+          codebook.version == example.codebook->version
+              ? example.quantized
+              : QuantizeFeatures(codebook.codebook, example.features)};
+}
+
 // `count` stick figures of `motion` (frames of `skeleton`), parts placed as the features place
 // them.
 absl::StatusOr<StickFigures> FiguresOf(const ResolvedSkeleton& skeleton, const Motion& motion,
@@ -567,12 +580,7 @@ absl::StatusOr<SearchResult> MotionEngine::SearchById(std::int64_t clip_id,
 absl::StatusOr<SearchResult> MotionEngine::SearchByExample(const AssembledClip& example,
                                                            const SearchParams& params) {
   std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
-  const std::vector<FeaturePoint> normalised =
-      search::ToFeaturePoints(codebook->codebook.Normalise(example.features));
-  // Switched while the example streamed in: quantize it the way the index now is.
-  const QuantizedClip quantized = codebook->version == example.codebook->version
-                                      ? example.quantized
-                                      : QuantizeFeatures(codebook->codebook, example.features);
+  const auto [normalised, quantized] = UnderCodebook(example, *codebook);
   MOTIONQ_ASSIGN_OR_RETURN(SearchResult result,
                            Search({quantized.histogram, normalised, quantized.symbols},
                                   std::nullopt, params, codebook->version));
@@ -627,11 +635,7 @@ absl::StatusOr<SegmentResult> MotionEngine::FindSegments(
 absl::StatusOr<SegmentResult> MotionEngine::FindSegmentsByExample(
     const AssembledClip& example, const search::SegmentSearchOptions& options) {
   const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
-  const std::vector<FeaturePoint> normalised =
-      search::ToFeaturePoints(codebook->codebook.Normalise(example.features));
-  const QuantizedClip quantized = codebook->version == example.codebook->version
-                                      ? example.quantized
-                                      : QuantizeFeatures(codebook->codebook, example.features);
+  const auto [normalised, quantized] = UnderCodebook(example, *codebook);
   MOTIONQ_ASSIGN_OR_RETURN(
       SegmentResult result,
       Segments({quantized.histogram, normalised, quantized.symbols}, options, *codebook));
