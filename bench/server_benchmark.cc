@@ -170,8 +170,8 @@ void Populate(engine::MotionEngine& engine, int clips, const std::string& asf,
     clip.features = std::move(features);
     clip.window_seconds = config.window_seconds;
     clip.stride_seconds = config.stride_seconds;
-    clip.quantization =
-        storage::Quantization{codebook->version, quantized.runs, quantized.histogram};
+    clip.codebook_version = codebook->version;
+    clip.quantization = storage::Quantization{quantized.runs, quantized.histogram};
     Check(engine.store().PutClip(clip).status(), "PutClip");
   }
   const auto stored = Clock::now();

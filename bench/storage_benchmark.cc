@@ -56,9 +56,8 @@ std::string SyntheticAmc(std::mt19937& rng) {
   return amc;
 }
 
-Quantization SyntheticQuantization(std::int64_t version, std::mt19937& rng) {
+Quantization SyntheticQuantization(std::mt19937& rng) {
   Quantization q;
-  q.codebook_version = version;
   q.histogram.fill(0);
   std::uniform_int_distribution<int> symbol(0, kSymbolCount - 1), length(1, 12);
   std::uint32_t covered = 0;
@@ -115,7 +114,8 @@ void BM_IngestClip(benchmark::State& state) {
   clip.features = SyntheticFeatures(rng);
   clip.window_seconds = 0.5;
   clip.stride_seconds = 0.125;
-  clip.quantization = SyntheticQuantization(*version, rng);
+  clip.codebook_version = *version;
+  clip.quantization = SyntheticQuantization(rng);
   std::int64_t n = 0;
   for (auto _ : state) {
     clip.metadata.name = "clip-" + std::to_string(n++);  // a new identity each time
@@ -207,7 +207,7 @@ absl::Status PopulateIndexedStore(const std::string& path, int clips) {
         !s.ok()) {
       return s;
     }
-    Quantization q = SyntheticQuantization(1, rng);
+    Quantization q = SyntheticQuantization(rng);
     auto quantization = c.Prepare("INSERT INTO quantizations VALUES (?, 1, ?, ?)");
     if (!quantization.ok()) return quantization.status();
     if (absl::Status s = (*quantization)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <system_error>
 #include <utility>
 
@@ -280,11 +281,13 @@ absl::Status MotionEngine::InstallDefaultCodebookIfNeeded() {
 
 absl::Status MotionEngine::ActivateLocked(std::int64_t version, const Codebook& codebook,
                                           int* requantized_count) {
-  std::vector<storage::ClipQuantization> quantizations;
+  std::map<std::int64_t, storage::Quantization> quantizations;
   MOTIONQ_RETURN_IF_ERROR(
       store_->ForEachFeatures([&](std::int64_t clip_id, const FeatureMatrix& features) {
         QuantizedClip quantized = QuantizeFeatures(codebook, features);
-        quantizations.push_back({clip_id, std::move(quantized.runs), quantized.histogram});
+        quantizations.emplace_hint(
+            quantizations.end(), clip_id,
+            storage::Quantization{std::move(quantized.runs), quantized.histogram});
         return absl::OkStatus();
       }));
   MOTIONQ_RETURN_IF_ERROR(store_->ActivateCodebook(version, quantizations));
@@ -315,10 +318,11 @@ absl::Status MotionEngine::ReloadIndexLocked() {
   clips.reserve(active.clips.size());
   for (storage::IndexedClip& indexed : active.clips) {
     auto clip_features = features.find(indexed.clip.id);
-    clips.push_back(InfoOf(indexed.clip.id, std::move(indexed.clip.metadata), indexed.histogram,
+    clips.push_back(InfoOf(indexed.clip.id, std::move(indexed.clip.metadata),
+                           indexed.quantization.histogram,
                            clip_features == features.end() ? std::vector<FeaturePoint>()
                                                            : std::move(clip_features->second),
-                           RunLengthDecode(indexed.runs)));
+                           RunLengthDecode(indexed.quantization.runs)));
   }
   index_.Reset(active.codebook_version, std::move(clips));
   return absl::OkStatus();
@@ -468,8 +472,8 @@ absl::StatusOr<StoredClip> MotionEngine::StoreClip(AssembledClip clip, ClipLabel
   new_clip.features = std::move(clip.features);
   new_clip.window_seconds = features.window_seconds;
   new_clip.stride_seconds = features.stride_seconds;
-  new_clip.quantization =
-      storage::Quantization{codebook->version, clip.quantized.runs, clip.quantized.histogram};
+  new_clip.codebook_version = codebook->version;
+  new_clip.quantization = storage::Quantization{clip.quantized.runs, clip.quantized.histogram};
   MOTIONQ_ASSIGN_OR_RETURN(const auto put, store_->PutClip(new_clip));
   ingested_uploads_.fetch_add(1, std::memory_order_relaxed);
   ingested_bytes_.fetch_add(new_clip.amc.size, std::memory_order_relaxed);

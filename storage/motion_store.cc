@@ -106,8 +106,10 @@ absl::Status ClipNotFound(std::int64_t clip_id) {
 bool Finite(double value) { return std::isfinite(value); }
 
 // Checks runs and histogram of one quantization over `window_count` windows.
-absl::Status ValidateQuantization(const std::vector<SymbolRun>& runs, const Histogram& histogram,
-                                  std::int64_t window_count, const std::string& what) {
+absl::Status ValidateQuantization(const Quantization& quantization, std::int64_t window_count,
+                                  const std::string& what) {
+  const std::vector<SymbolRun>& runs = quantization.runs;
+  const Histogram& histogram = quantization.histogram;
   std::int64_t covered = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (static_cast<int>(runs[i].symbol) >= kSymbolCount) {
@@ -174,8 +176,7 @@ absl::Status ValidateNewClip(const NewClip& clip) {
                                                    " s; expected both > 0"));
   }
   if (clip.quantization.has_value()) {
-    MOTIONQ_RETURN_IF_ERROR(ValidateQuantization(
-        clip.quantization->runs, clip.quantization->histogram, clip.features.rows(), what));
+    MOTIONQ_RETURN_IF_ERROR(ValidateQuantization(*clip.quantization, clip.features.rows(), what));
   }
   return absl::OkStatus();
 }
@@ -383,7 +384,7 @@ absl::StatusOr<MotionStore::PutResult> MotionStore::PutClip(const NewClip& clip)
     }
     MOTIONQ_ASSIGN_OR_RETURN(std::optional<std::int64_t> active, ActiveVersion(db));
     std::optional<std::int64_t> given;
-    if (clip.quantization.has_value()) given = clip.quantization->codebook_version;
+    if (clip.quantization.has_value()) given = clip.codebook_version;
     if (given != active) {
       return absl::AbortedError(
           absl::StrCat("clip \"", m.name, "\": quantized under codebook ",
@@ -442,7 +443,7 @@ absl::StatusOr<MotionStore::PutResult> MotionStore::PutClip(const NewClip& clip)
                      "VALUES (?, ?, ?, ?)"));
       MOTIONQ_RETURN_IF_ERROR(
           quantization->BindInt64(1, id)
-              .BindInt64(2, clip.quantization->codebook_version)
+              .BindInt64(2, clip.codebook_version)
               .BindBlob(3, internal::EncodeRuns(clip.quantization->runs))
               .BindBlob(4, internal::EncodeHistogram(clip.quantization->histogram))
               .Run());
@@ -504,7 +505,6 @@ absl::StatusOr<Quantization> MotionStore::GetQuantization(std::int64_t clip_id,
                                               " under codebook version ", codebook_version));
     }
     Quantization quantization;
-    quantization.codebook_version = codebook_version;
     MOTIONQ_ASSIGN_OR_RETURN(quantization.runs, internal::DecodeRuns(select->ColumnBlob(0)));
     MOTIONQ_ASSIGN_OR_RETURN(quantization.histogram,
                              internal::DecodeHistogram(select->ColumnBlob(1)));
@@ -673,14 +673,7 @@ absl::StatusOr<CodebookRecord> MotionStore::GetActiveCodebook() {
 }
 
 absl::Status MotionStore::ActivateCodebook(std::int64_t version,
-                                           const std::vector<ClipQuantization>& quantizations) {
-  std::set<std::int64_t> seen;
-  for (const ClipQuantization& q : quantizations) {
-    if (!seen.insert(q.clip_id).second) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("codebook ", version, ": clip ", q.clip_id, " quantized twice"));
-    }
-  }
+                                           const std::map<std::int64_t, Quantization>& by_clip_id) {
   return impl_->Write([&](Connection& db) -> absl::Status {
     MOTIONQ_ASSIGN_OR_RETURN(Transaction transaction,
                              Transaction::Begin(db, Transaction::Kind::kWrite));
@@ -698,18 +691,17 @@ absl::Status MotionStore::ActivateCodebook(std::int64_t version,
         ScopedStatement upsert,
         db.Prepare("INSERT OR REPLACE INTO quantizations (clip_id, codebook_version, runs, "
                    "histogram) VALUES (?, ?, ?, ?)"));
-    for (const ClipQuantization& q : quantizations) {
-      MOTIONQ_ASSIGN_OR_RETURN(bool found, windows->BindInt64(1, q.clip_id).Step());
+    for (const auto& [clip_id, q] : by_clip_id) {
+      MOTIONQ_ASSIGN_OR_RETURN(bool found, windows->BindInt64(1, clip_id).Step());
       if (!found) {
-        return absl::AbortedError(absl::StrCat("codebook ", version, ": clip ", q.clip_id,
+        return absl::AbortedError(absl::StrCat("codebook ", version, ": clip ", clip_id,
                                                " no longer exists; re-quantize and retry"));
       }
       std::int64_t window_count = windows->ColumnInt64(0);
       windows->Reset();
-      MOTIONQ_RETURN_IF_ERROR(
-          ValidateQuantization(q.runs, q.histogram, window_count,
-                               absl::StrCat("codebook ", version, ", clip ", q.clip_id)));
-      MOTIONQ_RETURN_IF_ERROR(upsert->BindInt64(1, q.clip_id)
+      MOTIONQ_RETURN_IF_ERROR(ValidateQuantization(
+          q, window_count, absl::StrCat("codebook ", version, ", clip ", clip_id)));
+      MOTIONQ_RETURN_IF_ERROR(upsert->BindInt64(1, clip_id)
                                   .BindInt64(2, version)
                                   .BindBlob(3, internal::EncodeRuns(q.runs))
                                   .BindBlob(4, internal::EncodeHistogram(q.histogram))
@@ -794,9 +786,9 @@ absl::StatusOr<ActiveIndex> MotionStore::LoadActiveIndex() {
         if (!has_row) break;
         IndexedClip& clip = index.clips.emplace_back();
         clip.clip = ReadClipRow(*select);
-        MOTIONQ_ASSIGN_OR_RETURN(clip.histogram,
+        MOTIONQ_ASSIGN_OR_RETURN(clip.quantization.histogram,
                                  internal::DecodeHistogram(select->ColumnBlob(kClipColumnCount)));
-        MOTIONQ_ASSIGN_OR_RETURN(clip.runs,
+        MOTIONQ_ASSIGN_OR_RETURN(clip.quantization.runs,
                                  internal::DecodeRuns(select->ColumnBlob(kClipColumnCount + 1)));
       }
     }

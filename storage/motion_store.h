@@ -35,6 +35,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -85,9 +86,8 @@ struct ClipMetadata : ClipLabels {
   std::int64_t skeleton_id = 0;  // must exist
 };
 
-// One clip's quantization under one codebook version.
+// A clip's symbols under one codebook version (the version is named by whoever holds it).
 struct Quantization {
-  std::int64_t codebook_version = 0;
   std::vector<SymbolRun> runs;  // lengths > 0, summing to the clip's window count
   Histogram histogram{};        // non-negative, summing to 1
 };
@@ -100,8 +100,10 @@ struct NewClip {
   FeatureMatrix features;     // one row per window, at least one row
   double window_seconds = 0;  // > 0
   double stride_seconds = 0;  // > 0
-  // Required (and must be under the active version) when a codebook is active; must be
-  // absent when none is.
+  // The quantization and the version it is under: required, under the active version, when a
+  // codebook is active (ABORTED otherwise); absent when none is (`codebook_version` is then
+  // ignored; leave it 0).
+  std::int64_t codebook_version = 0;
   std::optional<Quantization> quantization;
 };
 
@@ -138,19 +140,11 @@ struct CodebookRecord {
 // What the server needs to build its in-memory search index, in one consistent snapshot.
 struct IndexedClip {
   ClipRecord clip;
-  // Under ActiveIndex::codebook_version.
-  Histogram histogram{};
-  std::vector<SymbolRun> runs;
+  Quantization quantization;  // under ActiveIndex::codebook_version
 };
 struct ActiveIndex {
   std::int64_t codebook_version = 0;  // 0 = no active codebook (then `clips` is empty)
   std::vector<IndexedClip> clips;     // ascending id
-};
-
-struct ClipQuantization {
-  std::int64_t clip_id = 0;
-  std::vector<SymbolRun> runs;
-  Histogram histogram{};
 };
 
 struct StoreStats {
@@ -214,11 +208,13 @@ class MotionStore {
   absl::StatusOr<std::int64_t> AddCodebook(std::string serialized);
   absl::StatusOr<CodebookRecord> GetCodebook(std::int64_t version);
   absl::StatusOr<CodebookRecord> GetActiveCodebook();  // NOT_FOUND when none is active
-  // In one transaction: writes (replacing) the given quantizations under `version`, checks
-  // that every clip now has one, and makes `version` active. ABORTED, with nothing changed,
-  // if some clip (e.g. uploaded meanwhile) still lacks one: re-run over ForEachFeatures.
+  // In one transaction: writes (replacing) the quantizations in `by_clip_id` (keyed by clip
+  // id) under `version`, checks that every clip now has one, and makes `version` active.
+  // Nothing is changed on any error: ABORTED if a given clip no longer exists or some clip
+  // (e.g. uploaded meanwhile) still lacks one (re-run over ForEachFeatures); NOT_FOUND for an
+  // unknown `version`; INVALID_ARGUMENT when a quantization does not fit its clip.
   absl::Status ActivateCodebook(std::int64_t version,
-                                const std::vector<ClipQuantization>& quantizations);
+                                const std::map<std::int64_t, Quantization>& by_clip_id);
 
   // Calls `fn` for every clip's features in ascending id order, over one snapshot; stops at
   // and returns the first non-OK status `fn` returns. Runs on a reader connection: `fn` may

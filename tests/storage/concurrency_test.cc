@@ -12,14 +12,13 @@
 namespace motionq::storage {
 namespace {
 
-using testing::MakeQuantization;
 using testing::MakeTestClip;
 using testing::TestClip;
 
 struct Fixture : testing::ActiveStore {
   absl::Status Ingest(int n) {
     TestClip clip = MakeTestClip("clip" + std::to_string(n), skeleton_id, n, 120, 32);
-    clip.quantization = MakeQuantization(clip.features, version, n);
+    clip.QuantizeUnder(version, n);
     return store->PutClip(clip.ToNewClip()).status();
   }
 };
@@ -128,7 +127,7 @@ TEST(ConcurrencyTest, TwoStoresOnOneFileSerializeTheirWrites) {
   std::thread other([&] {
     for (int n = 100; n < 120; ++n) {
       TestClip clip = MakeTestClip("clip" + std::to_string(n), f.skeleton_id, n, 30, 8);
-      clip.quantization = MakeQuantization(clip.features, f.version, n);
+      clip.QuantizeUnder(f.version, n);
       absl::Status status = (*second)->PutClip(clip.ToNewClip()).status();
       EXPECT_TRUE(status.ok()) << status;
     }

@@ -16,7 +16,6 @@
 namespace motionq::storage {
 namespace {
 
-using testing::MakeQuantization;
 using testing::MakeTestClip;
 using testing::TempDir;
 using testing::TestClip;
@@ -28,7 +27,7 @@ constexpr std::int64_t kCodebookVersion = 1;
 TestClip PlannedClip(int n, int windows) {
   TestClip clip = MakeTestClip("clip-" + std::to_string(n) + "-w" + std::to_string(windows),
                                kSkeletonId, static_cast<std::uint32_t>(n), windows, 256);
-  clip.quantization = MakeQuantization(clip.features, kCodebookVersion, n);
+  clip.QuantizeUnder(kCodebookVersion, n);
   return clip;
 }
 

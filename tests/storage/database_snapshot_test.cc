@@ -19,7 +19,6 @@ namespace motionq::storage {
 namespace {
 
 using ::testing::IsEmpty;
-using testing::MakeQuantization;
 using testing::MakeTestClip;
 using testing::TestClip;
 
@@ -28,7 +27,7 @@ constexpr int kAmcKib = 128;
 struct Fixture : testing::ActiveStore {
   TestClip Clip(int n, int amc_kib = kAmcKib) const {
     TestClip clip = MakeTestClip("clip" + std::to_string(n), skeleton_id, n, 40, amc_kib);
-    clip.quantization = MakeQuantization(clip.features, version, n);
+    clip.QuantizeUnder(version, n);
     return clip;
   }
 };

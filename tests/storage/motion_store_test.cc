@@ -1,5 +1,6 @@
 #include "storage/motion_store.h"
 
+#include <map>
 #include <set>
 
 #include "gmock/gmock.h"
@@ -51,7 +52,7 @@ TEST(MotionStoreTest, WritesSurviveCloseAndReopen) {
     ASSERT_TRUE(added.ok()) << added.status();
     version = *added;
     ASSERT_TRUE(store->ActivateCodebook(version, {}).ok());
-    clip.quantization = MakeQuantization(clip.features, version, 3);
+    clip.QuantizeUnder(version, 3);
     clip_id = AddClip(*store, clip);
   }
   auto store = OpenOrDie(path);
@@ -282,8 +283,8 @@ TEST(MotionStoreTest, DeleteRemovesEverythingHangingOffTheClip) {
   ASSERT_TRUE(store->ActivateCodebook(*version, {}).ok());
   TestClip keep = MakeTestClip("keep", skeleton, 1);
   TestClip drop = MakeTestClip("drop", skeleton, 2);
-  keep.quantization = MakeQuantization(keep.features, *version, 1);
-  drop.quantization = MakeQuantization(drop.features, *version, 2);
+  keep.QuantizeUnder(*version, 1);
+  drop.QuantizeUnder(*version, 2);
   std::int64_t keep_id = AddClip(*store, keep);
   std::int64_t drop_id = AddClip(*store, drop);
 
@@ -326,10 +327,9 @@ TEST(MotionStoreTest, ActivationSwitchesVersionsAtomically) {
   EXPECT_EQ(*v1, 1);
   EXPECT_EQ(*v2, 2);
   auto quantize_all = [&](std::int64_t version, std::size_t count) {
-    std::vector<ClipQuantization> out;
+    std::map<std::int64_t, Quantization> out;
     for (std::size_t i = 0; i < count; ++i) {
-      Quantization q = MakeQuantization(clips[i].features, version, version * 10 + i);
-      out.push_back({ids[i], q.runs, q.histogram});
+      out[ids[i]] = MakeQuantization(clips[i].features, version * 10 + i);
     }
     return out;
   };
@@ -344,16 +344,16 @@ TEST(MotionStoreTest, ActivationSwitchesVersionsAtomically) {
   ASSERT_TRUE(index.ok());
   EXPECT_EQ(index->codebook_version, *v1);
   ASSERT_EQ(index->clips.size(), 5u);
-  EXPECT_EQ(index->clips[2].histogram,
-            MakeQuantization(clips[2].features, *v1, *v1 * 10 + 2).histogram);
+  EXPECT_EQ(index->clips[2].quantization.histogram,
+            MakeQuantization(clips[2].features, *v1 * 10 + 2).histogram);
   EXPECT_THAT(index->clips[2].clip.metadata.tags, ::testing::SizeIs(2));
 
   // A clip quantized under a stale or unknown version is refused while v1 is active.
   TestClip late = MakeTestClip("late", skeleton, 9);
   EXPECT_EQ(store->PutClip(late.ToNewClip()).status().code(), absl::StatusCode::kAborted);
-  late.quantization = MakeQuantization(late.features, *v2, 1);
+  late.QuantizeUnder(*v2, 1);
   EXPECT_EQ(store->PutClip(late.ToNewClip()).status().code(), absl::StatusCode::kAborted);
-  late.quantization = MakeQuantization(late.features, *v1, 1);
+  late.QuantizeUnder(*v1, 1);
   ids.push_back(AddClip(*store, late));
   clips.push_back(late);
 
@@ -370,8 +370,8 @@ TEST(MotionStoreTest, ActivationSwitchesVersionsAtomically) {
   ASSERT_EQ(index->clips.size(), 6u);
   for (std::size_t i = 0; i < 6; ++i) {
     EXPECT_EQ(index->clips[i].clip.id, ids[i]);
-    EXPECT_EQ(index->clips[i].histogram,
-              MakeQuantization(clips[i].features, *v2, *v2 * 10 + i).histogram);
+    EXPECT_EQ(index->clips[i].quantization.histogram,
+              MakeQuantization(clips[i].features, *v2 * 10 + i).histogram);
   }
   // Older versions stay readable.
   EXPECT_TRUE(store->GetQuantization(ids[0], *v1).ok());
@@ -436,11 +436,11 @@ TEST(MotionStoreTest, RejectsMalformedInputAndStoresNothing) {
   bad.stride_seconds = -1;
   expect_invalid(bad, "stride");
   bad = good;
-  bad.quantization = MakeQuantization(good.features, 1, 0);
+  bad.QuantizeUnder(1, 0);
   bad.quantization->runs.back().length += 1;
   expect_invalid(bad, "runs cover");
   bad = good;
-  bad.quantization = MakeQuantization(good.features, 1, 0);
+  bad.QuantizeUnder(1, 0);
   bad.quantization->histogram[0] += 0.5;
   expect_invalid(bad, "sums to");
 

@@ -21,6 +21,11 @@ ActiveStore::ActiveStore() {
   EXPECT_TRUE(store->ActivateCodebook(version, {}).ok());
 }
 
+void TestClip::QuantizeUnder(std::int64_t version, std::uint32_t salt) {
+  codebook_version = version;
+  quantization = MakeQuantization(features, salt);
+}
+
 NewClip TestClip::ToNewClip() const {
   NewClip clip;
   clip.metadata = metadata;
@@ -30,6 +35,7 @@ NewClip TestClip::ToNewClip() const {
   clip.features = features;
   clip.window_seconds = window_seconds;
   clip.stride_seconds = stride_seconds;
+  clip.codebook_version = codebook_version;
   clip.quantization = quantization;
   return clip;
 }
@@ -61,10 +67,8 @@ TestClip MakeTestClip(const std::string& name, std::int64_t skeleton_id, std::ui
   return clip;
 }
 
-Quantization MakeQuantization(const FeatureMatrix& features, std::int64_t codebook_version,
-                              std::uint32_t salt) {
+Quantization MakeQuantization(const FeatureMatrix& features, std::uint32_t salt) {
   Quantization q;
-  q.codebook_version = codebook_version;
   q.histogram.fill(0);
   const auto windows = static_cast<std::uint32_t>(features.rows());
   std::uint32_t covered = 0;

@@ -25,8 +25,11 @@ struct TestClip {
   FeatureMatrix features;
   double window_seconds = 0.5;
   double stride_seconds = 0.125;
+  std::int64_t codebook_version = 0;
   std::optional<Quantization> quantization;
 
+  // Puts MakeQuantization(features, salt) under `version` into the two fields above.
+  void QuantizeUnder(std::int64_t version, std::uint32_t salt);
   NewClip ToNewClip() const;  // views `amc`: keep the TestClip alive while it is used
 };
 
@@ -34,8 +37,7 @@ TestClip MakeTestClip(const std::string& name, std::int64_t skeleton_id, std::ui
                       int windows = 20, int amc_kib = 8);
 
 // Deterministic runs over `features.rows()` windows and the histogram they imply.
-Quantization MakeQuantization(const FeatureMatrix& features, std::int64_t codebook_version,
-                              std::uint32_t salt);
+Quantization MakeQuantization(const FeatureMatrix& features, std::uint32_t salt);
 
 NewSkeleton MakeSkeleton(const std::string& name);
 
