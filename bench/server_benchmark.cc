@@ -28,6 +28,9 @@
 //   upload      UploadClip of a 10,000-frame clip (07_01.amc's frames looped and renumbered):
 //               server time from the server's own per-RPC log line, and client round trip;
 //               median of 5 uploads.
+//   start       motionq-server (beside this binary) started on the same database, three times:
+//               from launch to its "listening" line (the index is loaded by then), and its VmRSS
+//               and VmHWM once serving; the median start.
 //   memory      VmRSS and VmHWM of this process (server, index, clients) with every clip loaded.
 //   metrics     the cost of --metrics-listen: a second server over the same database with the
 //               /metrics endpoint and its per-call interceptor, the two taking turns: process
@@ -42,8 +45,11 @@
 #include <grpcpp/client_context.h>
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
+#include <signal.h>
+#include <spawn.h>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -180,6 +186,65 @@ void Populate(engine::MotionEngine& engine, int clips, const std::string& asf,
   std::printf("set-up: %d clips stored in %.1f s; index loaded in %.0f ms\n", clips,
               std::chrono::duration<double>(stored - start).count(),
               std::chrono::duration<double, std::milli>(Clock::now() - stored).count());
+}
+
+struct ServerProcessStart {
+  double ready_ms = 0;
+  double rss_mb = 0, hwm_mb = 0;
+};
+
+double StatusMb(pid_t pid, const std::string& field) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind(field, 0) == 0) return std::atof(line.c_str() + field.size()) / 1024.0;
+  }
+  return 0;
+}
+
+// Launches motionq-server on `db_path`, reads its log until the index summary it prints once
+// serving, measures, and stops it. Exits when it cannot be started.
+ServerProcessStart StartServerProcess(const std::string& db_path) {
+  const std::string binary =
+      (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "motionq-server").string();
+  int log_pipe[2];
+  if (pipe(log_pipe) != 0) std::exit(1);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, log_pipe[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, log_pipe[0]);
+  std::vector<std::string> args = {binary, "--db", db_path, "--listen", "127.0.0.1:0"};
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  const auto start = Clock::now();
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(log_pipe[1]);
+  if (spawned != 0) {
+    std::fprintf(stderr, "cannot start %s: %s\n", binary.c_str(), std::strerror(spawned));
+    std::exit(1);
+  }
+  ServerProcessStart measured;
+  FILE* log = fdopen(log_pipe[0], "r");
+  char line[4096];
+  while (std::fgets(line, sizeof line, log) != nullptr) {
+    if (measured.ready_ms == 0 && std::strstr(line, "listening on") != nullptr) {
+      measured.ready_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    }
+    if (std::strstr(line, "clips indexed") != nullptr) break;
+  }
+  measured.rss_mb = StatusMb(pid, "VmRSS:");
+  measured.hwm_mb = StatusMb(pid, "VmHWM:");
+  kill(pid, SIGTERM);
+  waitpid(pid, nullptr, 0);
+  std::fclose(log);
+  if (measured.ready_ms == 0) {
+    std::fprintf(stderr, "%s did not start on %s\n", binary.c_str(), db_path.c_str());
+    std::exit(1);
+  }
+  return measured;
 }
 
 using Call = std::function<bool(std::mt19937&)>;
@@ -599,6 +664,15 @@ int Run(const Flags& flags) {
   Check(sources.status(), "LoadSourceFeatures");
   std::printf("stored clips made from %zu real clips in %s\n", sources->size(), cmu_dir.c_str());
   Populate((*server)->engine(), flags.clips, asf, *std::move(sources));
+  std::vector<ServerProcessStart> starts;
+  for (int run = 0; run < 3; ++run) starts.push_back(StartServerProcess(options.engine.db_path));
+  std::sort(starts.begin(), starts.end(),
+            [](const auto& a, const auto& b) { return a.ready_ms < b.ready_ms; });
+  std::printf(
+      "motionq-server start on this database: serving after %.0f ms (median of 3; %.0f-%.0f), "
+      "then VmRSS %.1f MB, VmHWM %.1f MB\n",
+      starts[1].ready_ms, starts[0].ready_ms, starts[2].ready_ms, starts[1].rss_mb,
+      starts[1].hwm_mb);
 
   auto channel = grpc::CreateChannel((*server)->address(), grpc::InsecureChannelCredentials());
   auto health = grpc::health::v1::Health::NewStub(channel);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -305,26 +306,39 @@ absl::Status MotionEngine::ReloadIndex() {
 }
 
 absl::Status MotionEngine::ReloadIndexLocked() {
-  MOTIONQ_ASSIGN_OR_RETURN(storage::ActiveIndex active, store_->LoadActiveIndex());
   const std::shared_ptr<const ActiveCodebook> codebook = this->codebook();
-  std::unordered_map<std::int64_t, std::vector<FeaturePoint>> features;
-  features.reserve(active.clips.size());
-  MOTIONQ_RETURN_IF_ERROR(store_->ForEachFeatures([&](std::int64_t clip_id,
-                                                      const FeatureMatrix& clip_features) {
-    features.emplace(clip_id, search::ToFeaturePoints(codebook->codebook.Normalise(clip_features)));
-    return absl::OkStatus();
-  }));
+  // The clips' records and their features are read at once, on two reader connections; both
+  // come in ascending id order.
+  std::vector<std::pair<std::int64_t, std::vector<FeaturePoint>>> features;
+  absl::Status features_read;
+  std::thread feature_reader([&] {
+    features_read =
+        store_->ForEachFeatures([&](std::int64_t clip_id, const FeatureMatrix& clip_features) {
+          features.emplace_back(
+              clip_id, search::ToFeaturePoints(codebook->codebook.Normalise(clip_features)));
+          return absl::OkStatus();
+        });
+  });
+  absl::StatusOr<storage::ActiveIndex> active = store_->LoadActiveIndex();
+  feature_reader.join();
+  MOTIONQ_RETURN_IF_ERROR(active.status());
+  MOTIONQ_RETURN_IF_ERROR(features_read);
   std::vector<IndexedClipInfo> clips;
-  clips.reserve(active.clips.size());
-  for (storage::IndexedClip& indexed : active.clips) {
-    auto clip_features = features.find(indexed.clip.id);
+  clips.reserve(active->clips.size());
+  auto next_features = features.begin();
+  for (storage::IndexedClip& indexed : active->clips) {
+    while (next_features != features.end() && next_features->first < indexed.clip.id) {
+      ++next_features;
+    }
+    std::vector<FeaturePoint> clip_features;
+    if (next_features != features.end() && next_features->first == indexed.clip.id) {
+      clip_features = std::move(next_features->second);
+    }
     clips.push_back(InfoOf(indexed.clip.id, std::move(indexed.clip.metadata),
-                           indexed.quantization.histogram,
-                           clip_features == features.end() ? std::vector<FeaturePoint>()
-                                                           : std::move(clip_features->second),
+                           indexed.quantization.histogram, std::move(clip_features),
                            RunLengthDecode(indexed.quantization.runs)));
   }
-  index_.Reset(active.codebook_version, std::move(clips));
+  index_.Reset(active->codebook_version, std::move(clips));
   return absl::OkStatus();
 }
 

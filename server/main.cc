@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
     spdlog::critical("cannot start: {}", server.status().ToString());
     return 1;
   }
+  motionq::server::ReleaseFreedMemory();
   spdlog::info("database {}, codebook version {}, {} clips indexed ({} scan)",
                config->server.engine.db_path, (*server)->engine().codebook()->version,
                (*server)->engine().index().size(),

@@ -13,14 +13,20 @@
 // the CPU a loaded server spends in abseil's mutex code. Detection is turned off: the server's
 // own locks are std:: ones and tested under sanitizers.
 //
-// Call once at start-up, before other threads exist. The malloc part has no effect with another
-// C library.
+// Call TuneProcessForServing once at start-up, before other threads exist. The malloc parts have
+// no effect with another C library.
 #ifndef MOTIONQ_SERVER_PROCESS_TUNING_H_
 #define MOTIONQ_SERVER_PROCESS_TUNING_H_
 
 namespace motionq::server {
 
 void TuneProcessForServing();
+
+// Returns the heap's free pages to the system. Loading the index passes every clip's features
+// through short-lived copies; freed, they would stay resident (up to the trim threshold above
+// and in fragments below the top of the heap, about a quarter of the process at 100,000 clips).
+// Call after the index is loaded; safe from any thread.
+void ReleaseFreedMemory();
 
 }  // namespace motionq::server
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -276,6 +277,23 @@ void SegmentSummaries::Clear() {
     group.ids.clear();
   }
   where_.clear();
+}
+
+void SegmentSummaries::Reserve(std::span<const std::size_t> clip_lengths) {
+  std::array<std::size_t, kGroups> lanes{};
+  std::size_t clips = 0;
+  for (const std::size_t length : clip_lengths) {
+    if (length == 0) continue;
+    ++lanes[GroupOf(static_cast<int>(std::min<std::size_t>(length, INT_MAX)))];
+    ++clips;
+  }
+  for (int g = 0; g < kGroups; ++g) {
+    Group& group = groups_[g];
+    const std::size_t total = group.ids.size() + lanes[g];
+    group.ids.reserve(total);
+    group.blocks.reserve((total + kLanes - 1) / kLanes);
+  }
+  where_.reserve(where_.size() + clips);
 }
 
 void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,

@@ -50,6 +50,8 @@ class SegmentSummaries {
            std::span<const Symbol> symbols);
   bool Remove(std::int64_t id);
   void Clear();
+  // Makes room for clips of these window counts, so that adding them moves no block.
+  void Reserve(std::span<const std::size_t> clip_lengths);
   std::size_t size() const { return where_.size(); }
 
   // (bound, id) of every stored clip, appended to `out` in no particular order.
