@@ -70,8 +70,9 @@ void ClipIndex::UpsertLocked(IndexedClipInfo clip) {
   const std::int64_t id = clip.clip_id;
   histograms_.Remove(id).IgnoreError();               // NotFound for a new clip: nothing to replace
   histograms_.Add(id, clip.histogram).IgnoreError();  // finite (quantized), and absent now
-  summaries_.Add(id, clip.features, clip.symbols);
-  clips_.insert_or_assign(id, std::make_shared<const IndexedClipInfo>(std::move(clip)));
+  auto stored = std::make_shared<const IndexedClipInfo>(std::move(clip));
+  summaries_.Add(*stored);
+  clips_.insert_or_assign(id, std::move(stored));
 }
 
 void ClipIndex::Upsert(IndexedClipInfo clip) {
@@ -130,7 +131,7 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
     // Approximate: the nearest by histogram, in that order (so the k-th distance falls early).
     for (const SearchHit& hit :
          HistogramSearch(query, options, std::max(options.k, options.candidates))) {
-      screened.push_back({0.0f, hit.clip->clip_id});
+      screened.push_back({0.0f, hit.clip->clip_id, hit.clip.get()});
       histogram_distance.emplace(hit.clip->clip_id, hit.histogram_distance);
     }
   } else {
@@ -143,9 +144,9 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
   }
   // Clips the search may rank: not excluded, passing the filter (the approximate candidates
   // already do).
-  const auto admitted = [&](std::int64_t id) -> const IndexedClipInfo* {
-    if (options.exclude == id) return nullptr;
-    const IndexedClipInfo& clip = *clips_.at(id);
+  const auto admitted = [&](const internal::ScreenedClip& screened_clip) -> const IndexedClipInfo* {
+    if (options.exclude == screened_clip.id) return nullptr;
+    const IndexedClipInfo& clip = *screened_clip.clip;
     if (options.candidates == 0 && !options.filter.Matches(clip)) return nullptr;
     return &clip;
   };
@@ -153,16 +154,16 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
   if (symbols) {
     neighbors = internal::ExactDtwSearch<Symbol>(
         query.symbols, screened, options.k, options.band_fraction,
-        [&](std::int64_t id) {
-          const IndexedClipInfo* clip = admitted(id);
+        [&](const internal::ScreenedClip& screened_clip) {
+          const IndexedClipInfo* clip = admitted(screened_clip);
           return clip ? std::span<const Symbol>(clip->symbols) : std::span<const Symbol>();
         },
         options.threads, stats);
   } else {
     neighbors = internal::ExactDtwSearch<FeaturePoint>(
         query.features, screened, options.k, options.band_fraction,
-        [&](std::int64_t id) {
-          const IndexedClipInfo* clip = admitted(id);
+        [&](const internal::ScreenedClip& screened_clip) {
+          const IndexedClipInfo* clip = admitted(screened_clip);
           return clip ? std::span<const FeaturePoint>(clip->features)
                       : std::span<const FeaturePoint>();
         },

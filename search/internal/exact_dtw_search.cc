@@ -20,6 +20,7 @@ constexpr double kExactMargin = 1e-9;
 // Clips a worker takes at a time: bounded and ranked by DTW together, in batches of similar
 // lengths.
 constexpr std::size_t kChunk = 4 * kBatchLanes;
+constexpr std::size_t kLookahead = 8;
 
 bool ScreenedBefore(const ScreenedClip& a, const ScreenedClip& b) {
   return a.bound < b.bound || (a.bound == b.bound && a.id < b.id);
@@ -85,7 +86,8 @@ template <typename Point>
 class Cascade {
  public:
   Cascade(std::span<const Point> query, int k, double band_fraction,
-          const std::function<std::span<const Point>(std::int64_t)>& sequence_of, int threads)
+          const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of,
+          int threads)
       : query_(query), sequence_of_(sequence_of), top_(std::max(k, 1)) {
     for (int t = 0; t < std::max(1, threads); ++t) {
       workers_.push_back(std::make_unique<Worker>(static_cast<int>(query.size()), band_fraction));
@@ -149,15 +151,25 @@ class Cascade {
       if (begin >= end) return;
       worker.screened.clear();
       for (std::size_t at = begin; at < end; ++at) {
+        // The entries a few clips ahead are fetched while this one is looked at.
+        if (at + kLookahead < end && screened[at + kLookahead].clip != nullptr) {
+          const IndexedClipInfo& ahead = *screened[at + kLookahead].clip;
+          __builtin_prefetch(&ahead.features);
+          __builtin_prefetch(&ahead.symbols);
+        }
         const ScreenedClip& clip = screened[at];
         if (SummaryPrunes(clip.bound, top_.threshold())) {
           StopAt(at);
           break;
         }
-        const std::span<const Point> points = sequence_of_(clip.id);
+        const std::span<const Point> points = sequence_of_(clip);
         if (points.empty()) {
           ++skipped_;
           continue;
+        }
+        // Fetched while the next clips are looked up; the batches read them all.
+        for (std::size_t byte = 0; byte < points.size_bytes(); byte += 64) {
+          __builtin_prefetch(reinterpret_cast<const char*>(points.data()) + byte);
         }
         worker.screened.push_back(
             {clip.id, points, &worker.bands.For(static_cast<int>(points.size()))});
@@ -193,7 +205,7 @@ class Cascade {
   }
 
   const std::span<const Point> query_;
-  const std::function<std::span<const Point>(std::int64_t)>& sequence_of_;
+  const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of_;
   TopK top_;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::atomic<std::size_t> next_{0}, stop_{0};
@@ -205,7 +217,7 @@ class Cascade {
 template <typename Point>
 std::vector<Neighbor> ExactDtwSearch(
     std::span<const Point> query, std::vector<ScreenedClip>& screened, int k, double band_fraction,
-    const std::function<std::span<const Point>(std::int64_t)>& sequence_of, int threads,
+    const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of, int threads,
     SearchStats* stats) {
   if (k <= 0 || query.empty()) return {};
   Cascade<Point> cascade(query, k, band_fraction, sequence_of, threads);
@@ -239,9 +251,9 @@ std::vector<Neighbor> ExactDtwSearch(
 
 template std::vector<Neighbor> ExactDtwSearch<FeaturePoint>(
     std::span<const FeaturePoint>, std::vector<ScreenedClip>&, int, double,
-    const std::function<std::span<const FeaturePoint>(std::int64_t)>&, int, SearchStats*);
+    const std::function<std::span<const FeaturePoint>(const ScreenedClip&)>&, int, SearchStats*);
 template std::vector<Neighbor> ExactDtwSearch<Symbol>(
     std::span<const Symbol>, std::vector<ScreenedClip>&, int, double,
-    const std::function<std::span<const Symbol>(std::int64_t)>&, int, SearchStats*);
+    const std::function<std::span<const Symbol>(const ScreenedClip&)>&, int, SearchStats*);
 
 }  // namespace motionq::search::internal

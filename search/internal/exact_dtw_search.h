@@ -24,12 +24,12 @@
 
 namespace motionq::search::internal {
 
-// `sequence_of(id)` returns the clip's sequence, or an empty span to skip the clip. `screened`
-// is reordered.
+// `sequence_of(clip)` returns the screened clip's sequence, or an empty span to skip it.
+// `screened` is reordered.
 template <typename Point>
 std::vector<Neighbor> ExactDtwSearch(
     std::span<const Point> query, std::vector<ScreenedClip>& screened, int k, double band_fraction,
-    const std::function<std::span<const Point>(std::int64_t)>& sequence_of, int threads,
+    const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of, int threads,
     SearchStats* stats);
 
 }  // namespace motionq::search::internal

@@ -238,11 +238,13 @@ void SegmentSummaries::CopyLane(Group& group, std::size_t from, std::size_t to) 
   }
   b.length[o] = a.length[i];
   group.ids[to] = group.ids[from];
+  group.clips[to] = group.clips[from];
   where_[group.ids[to]].lane = to;
 }
 
-void SegmentSummaries::Add(std::int64_t id, std::span<const FeaturePoint> features,
-                           std::span<const Symbol> symbols) {
+void SegmentSummaries::Add(const IndexedClipInfo& clip) {
+  const std::int64_t id = clip.clip_id;
+  const std::span<const FeaturePoint> features = clip.features;
   Remove(id);
   if (features.empty()) return;
   const int g = GroupOf(static_cast<int>(features.size()));
@@ -253,7 +255,8 @@ void SegmentSummaries::Add(std::int64_t id, std::span<const FeaturePoint> featur
     for (std::size_t l = 0; l < kLanes; ++l) ClearLane(group.blocks.back(), l);
   }
   group.ids.push_back(id);
-  WriteLane(group, lane, features, symbols);
+  group.clips.push_back(&clip);
+  WriteLane(group, lane, features, clip.symbols);
   where_[id] = Slot{g, lane};
 }
 
@@ -267,6 +270,7 @@ bool SegmentSummaries::Remove(std::int64_t id) {
   if (slot.lane != last) CopyLane(group, last, slot.lane);
   ClearLane(group.blocks[last / kLanes], last % kLanes);
   group.ids.pop_back();
+  group.clips.pop_back();
   if (group.ids.size() % kLanes == 0) group.blocks.pop_back();
   return true;
 }
@@ -275,6 +279,7 @@ void SegmentSummaries::Clear() {
   for (Group& group : groups_) {
     group.blocks.clear();
     group.ids.clear();
+    group.clips.clear();
   }
   where_.clear();
 }
@@ -291,6 +296,7 @@ void SegmentSummaries::Reserve(std::span<const std::size_t> clip_lengths) {
     Group& group = groups_[g];
     const std::size_t total = group.ids.size() + lanes[g];
     group.ids.reserve(total);
+    group.clips.reserve(total);
     group.blocks.reserve((total + kLanes - 1) / kLanes);
   }
   where_.reserve(where_.size() + clips);
@@ -354,7 +360,8 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
       const Block& block = group.blocks[b];
       BlockFeatureBounds(block.lo, block.hi, block.count, block.length, terms, *table, bounds);
       const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - b * kLanes);
-      for (std::size_t l = 0; l < lanes; ++l) out.push_back({bounds[l], group.ids[b * kLanes + l]});
+      for (std::size_t l = 0; l < lanes; ++l)
+        out.push_back({bounds[l], group.ids[b * kLanes + l], group.clips[b * kLanes + l]});
     }
   }
 }
@@ -406,7 +413,8 @@ void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_f
               table[term.level][term.first][l] | table[term.level][term.second][l];
           total += term.rows * disjoint_parts[present & slice_bits[slice_of_term[t]]];
         }
-        out.push_back({total / (n + block.length[l]), group.ids[b * kLanes + l]});
+        out.push_back({total / (n + block.length[l]), group.ids[b * kLanes + l],
+                       group.clips[b * kLanes + l]});
       }
     }
   }

@@ -28,12 +28,14 @@
 #include "core/dtw.h"
 #include "core/internal/cache_line_allocator.h"
 #include "core/symbol.h"
+#include "search/indexed_clip.h"
 
 namespace motionq::search::internal {
 
 struct ScreenedClip {
   float bound = 0;  // lower bound of the normalised DTW distance
   std::int64_t id = 0;
+  const IndexedClipInfo* clip = nullptr;  // the entry Add was given
 };
 
 class SegmentSummaries {
@@ -44,10 +46,10 @@ class SegmentSummaries {
   // Group g holds clips of kGroupLength[g] windows or more (group 0: single windows).
   static constexpr int kGroups = 18;
 
-  // Replaces an entry with the same id. A clip without features is not stored; `symbols` may be
-  // empty (then its symbol bound is 0).
-  void Add(std::int64_t id, std::span<const FeaturePoint> features,
-           std::span<const Symbol> symbols);
+  // Summarises `clip`, replacing an entry with the same id, and keeps its address (not owned; it
+  // must stay valid until the entry is removed or replaced) for the bounds to return. A clip
+  // without features is not stored; its symbols may be empty (then its symbol bound is 0).
+  void Add(const IndexedClipInfo& clip);
   bool Remove(std::int64_t id);
   void Clear();
   // Makes room for clips of these window counts, so that adding them moves no block.
@@ -73,7 +75,8 @@ class SegmentSummaries {
   };
   struct Group {
     std::vector<Block, motionq::internal::CacheLineAllocator<Block>> blocks;
-    std::vector<std::int64_t> ids;  // of the clips in lane order
+    std::vector<std::int64_t> ids;              // of the clips in lane order
+    std::vector<const IndexedClipInfo*> clips;  // the same, in the same order
   };
   struct Slot {
     int group = 0;

@@ -42,13 +42,13 @@ TEST(RangeBoxesTest, EqualTheDirectMinimaAndMaxima) {
 TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
   std::mt19937_64 random(14);
   SegmentSummaries summaries;
-  std::vector<std::vector<FeaturePoint>> features;
-  std::vector<std::vector<Symbol>> symbols;
+  std::vector<IndexedClipInfo> clips(300);  // not resized: the summaries keep their addresses
   for (int id = 0; id < 300; ++id) {
     const int length = RandomLength(random);
-    features.push_back(RandomWalk(random, length));
-    symbols.push_back(RandomRuns(random, length));
-    summaries.Add(id, features.back(), symbols.back());
+    clips[id].clip_id = id;
+    clips[id].features = RandomWalk(random, length);
+    clips[id].symbols = RandomRuns(random, length);
+    summaries.Add(clips[id]);
   }
   // Removals move lanes around; the moved clips must keep their own summaries.
   for (int id = 0; id < 300; id += 7) ASSERT_TRUE(summaries.Remove(id));
@@ -66,17 +66,19 @@ TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
       ASSERT_EQ(screened_symbols.size(), summaries.size());
       for (const ScreenedClip& clip : screened) {
         ASSERT_NE(clip.id % 7, 0);
+        ASSERT_EQ(clip.clip, &clips[clip.id]);  // also for the clips moved by the removals
         const double dtw = DtwDistance(std::span<const FeaturePoint>(query),
-                                       std::span<const FeaturePoint>(features[clip.id]),
+                                       std::span<const FeaturePoint>(clips[clip.id].features),
                                        DtwOptions{.band_fraction = band});
         ASSERT_LE(clip.bound, dtw * (1 + 1e-5))
-            << "n " << length << " m " << features[clip.id].size() << " band " << band;
+            << "n " << length << " m " << clips[clip.id].features.size() << " band " << band;
         tight += clip.bound > 0.3 * dtw;
         ++pairs;
       }
       for (const ScreenedClip& clip : screened_symbols) {
+        ASSERT_EQ(clip.clip, &clips[clip.id]);
         const double dtw = DtwDistance(std::span<const Symbol>(query_symbols),
-                                       std::span<const Symbol>(symbols[clip.id]),
+                                       std::span<const Symbol>(clips[clip.id].symbols),
                                        DtwOptions{.band_fraction = band});
         ASSERT_LE(clip.bound, dtw * (1 + 1e-5));
         tight_symbols += clip.bound > 0;
