@@ -66,9 +66,9 @@
 #include <functional>
 #include <optional>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -795,7 +795,7 @@ int Run(const Flags& flags) {
   spdlog::set_level(spdlog::level::info);
   std::vector<double> server_ms;
   std::vector<double> client_ms;
-  const std::regex logged("UploadClip code=OK latency_us=([0-9]+)");
+  constexpr std::string_view kLogged = "UploadClip code=OK latency_us=";
   for (int i = 0; i < 5; ++i) {
     server_log.str("");
     const auto start = Clock::now();
@@ -806,9 +806,10 @@ int Run(const Flags& flags) {
       std::fprintf(stderr, "upload read %u frames, expected 10000\n", response.frame_count());
       return 1;
     }
-    std::smatch match;
     const std::string log = server_log.str();
-    if (std::regex_search(log, match, logged)) server_ms.push_back(std::stod(match[1]) / 1000);
+    if (const std::size_t at = log.find(kLogged); at != std::string::npos) {
+      server_ms.push_back(std::atof(log.c_str() + at + kLogged.size()) / 1000);
+    }
   }
   spdlog::set_level(spdlog::level::warn);
   std::sort(server_ms.begin(), server_ms.end());
