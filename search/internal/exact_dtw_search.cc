@@ -19,7 +19,7 @@ constexpr double kSummaryMargin = 1e-4;
 constexpr double kExactMargin = 1e-9;
 // Clips a worker takes at a time: bounded and ranked by DTW together, in batches of similar
 // lengths.
-constexpr std::size_t kChunk = 4 * kBatchLanes;
+constexpr std::size_t kChunk = 16 * kBatchLanes;
 constexpr std::size_t kLookahead = 8;
 
 bool ScreenedBefore(const ScreenedClip& a, const ScreenedClip& b) {
