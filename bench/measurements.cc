@@ -22,13 +22,23 @@ double ThreadCpuMilliseconds() {
   return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) / 1e6;
 }
 
-long ProcStatusKb(const char* field) {
-  std::ifstream in("/proc/self/status");
+namespace {
+
+long StatusFieldKb(const std::string& path, const char* field) {
+  std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind(field, 0) == 0) return std::atol(line.c_str() + std::strlen(field) + 1);
   }
   return -1;
+}
+
+}  // namespace
+
+long ProcStatusKb(const char* field) { return StatusFieldKb("/proc/self/status", field); }
+
+long ProcStatusKb(int pid, const char* field) {
+  return StatusFieldKb("/proc/" + std::to_string(pid) + "/status", field);
 }
 
 }  // namespace motionq::bench

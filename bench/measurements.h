@@ -11,8 +11,9 @@ namespace motionq::bench {
 double Percentile(std::vector<double> values, double fraction);
 // CPU time of the calling thread in ms: steadier than wall time on a shared machine.
 double ThreadCpuMilliseconds();
-// A "VmRSS:"-style field of /proc/self/status in kB; -1 when absent.
+// A "VmRSS:"-style field of /proc/self/status (or /proc/PID/status) in kB; -1 when absent.
 long ProcStatusKb(const char* field);
+long ProcStatusKb(int pid, const char* field);
 
 }  // namespace motionq::bench
 

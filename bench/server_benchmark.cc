@@ -193,15 +193,6 @@ struct ServerProcessStart {
   double rss_mb = 0, hwm_mb = 0;
 };
 
-double StatusMb(pid_t pid, const std::string& field) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind(field, 0) == 0) return std::atof(line.c_str() + field.size()) / 1024.0;
-  }
-  return 0;
-}
-
 // Launches motionq-server on `db_path`, reads its log until the index summary it prints once
 // serving, measures, and stops it. Exits when it cannot be started.
 ServerProcessStart StartServerProcess(const std::string& db_path) {
@@ -235,8 +226,8 @@ ServerProcessStart StartServerProcess(const std::string& db_path) {
     }
     if (std::strstr(line, "clips indexed") != nullptr) break;
   }
-  measured.rss_mb = StatusMb(pid, "VmRSS:");
-  measured.hwm_mb = StatusMb(pid, "VmHWM:");
+  measured.rss_mb = ProcStatusKb(pid, "VmRSS:") / 1024.0;
+  measured.hwm_mb = ProcStatusKb(pid, "VmHWM:") / 1024.0;
   kill(pid, SIGTERM);
   waitpid(pid, nullptr, 0);
   std::fclose(log);

@@ -60,9 +60,7 @@ void ClipIndex::Reset(std::int64_t codebook_version, std::vector<IndexedClipInfo
   std::sort(clips.begin(), clips.end(), [](const IndexedClipInfo& a, const IndexedClipInfo& b) {
     return a.clip_id < b.clip_id;
   });
-  std::vector<std::size_t> lengths(clips.size());
-  for (std::size_t i = 0; i < clips.size(); ++i) lengths[i] = clips[i].features.size();
-  summaries_.Reserve(lengths);
+  summaries_.Reserve(clips);
   for (auto& clip : clips) UpsertLocked(std::move(clip));
 }
 

@@ -284,13 +284,13 @@ void SegmentSummaries::Clear() {
   where_.clear();
 }
 
-void SegmentSummaries::Reserve(std::span<const std::size_t> clip_lengths) {
+void SegmentSummaries::Reserve(std::span<const IndexedClipInfo> clips) {
   std::array<std::size_t, kGroups> lanes{};
-  std::size_t clips = 0;
-  for (const std::size_t length : clip_lengths) {
-    if (length == 0) continue;
-    ++lanes[GroupOf(static_cast<int>(std::min<std::size_t>(length, INT_MAX)))];
-    ++clips;
+  std::size_t stored = 0;
+  for (const IndexedClipInfo& clip : clips) {
+    if (clip.features.empty()) continue;
+    ++lanes[GroupOf(static_cast<int>(std::min<std::size_t>(clip.features.size(), INT_MAX)))];
+    ++stored;
   }
   for (int g = 0; g < kGroups; ++g) {
     Group& group = groups_[g];
@@ -299,7 +299,7 @@ void SegmentSummaries::Reserve(std::span<const std::size_t> clip_lengths) {
     group.clips.reserve(total);
     group.blocks.reserve((total + kLanes - 1) / kLanes);
   }
-  where_.reserve(where_.size() + clips);
+  where_.reserve(where_.size() + stored);
 }
 
 void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,

@@ -52,11 +52,11 @@ class SegmentSummaries {
   void Add(const IndexedClipInfo& clip);
   bool Remove(std::int64_t id);
   void Clear();
-  // Makes room for clips of these window counts, so that adding them moves no block.
-  void Reserve(std::span<const std::size_t> clip_lengths);
+  // Makes room for these clips, so that adding them moves no block.
+  void Reserve(std::span<const IndexedClipInfo> clips);
   std::size_t size() const { return where_.size(); }
 
-  // (bound, id) of every stored clip, appended to `out` in no particular order.
+  // (bound, id, entry) of every stored clip, appended to `out` in no particular order.
   void FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,
                      std::vector<ScreenedClip>& out) const;
   void SymbolBounds(std::span<const Symbol> query, double band_fraction,
@@ -75,8 +75,10 @@ class SegmentSummaries {
   };
   struct Group {
     std::vector<Block, motionq::internal::CacheLineAllocator<Block>> blocks;
-    std::vector<std::int64_t> ids;              // of the clips in lane order
-    std::vector<const IndexedClipInfo*> clips;  // the same, in the same order
+    // The clips in lane order; their ids beside them, so that the bound passes (and the search's
+    // sort by bound and id) read no entry.
+    std::vector<std::int64_t> ids;
+    std::vector<const IndexedClipInfo*> clips;
   };
   struct Slot {
     int group = 0;
