@@ -14,6 +14,7 @@ motionq_library(search
   DEPS
     motionq::core
     motionq::option_names
+    motionq::util
     absl::status
     absl::statusor
     absl::strings)

@@ -135,9 +135,11 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
   } else {
     screened.reserve(summaries_.size());
     if (symbols) {
-      summaries_.SymbolBounds(query.symbols, options.band_fraction, screened);
+      summaries_.SymbolBounds(query.symbols, options.band_fraction, screened, pool_,
+                              options.threads);
     } else {
-      summaries_.FeatureBounds(query.features, options.band_fraction, screened);
+      summaries_.FeatureBounds(query.features, options.band_fraction, screened, pool_,
+                               options.threads);
     }
   }
   // Clips the search may rank: not excluded, passing the filter (the approximate candidates
@@ -156,7 +158,7 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
           const IndexedClipInfo* clip = admitted(screened_clip);
           return clip ? std::span<const Symbol>(clip->symbols) : std::span<const Symbol>();
         },
-        options.threads, stats);
+        pool_, options.threads, stats);
   } else {
     neighbors = internal::ExactDtwSearch<FeaturePoint>(
         query.features, screened, options.k, options.band_fraction,
@@ -165,7 +167,7 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
           return clip ? std::span<const FeaturePoint>(clip->features)
                       : std::span<const FeaturePoint>();
         },
-        options.threads, stats);
+        pool_, options.threads, stats);
   }
   const Histogram stored_query = AsStored(query.histogram);
   std::vector<SearchHit> hits;

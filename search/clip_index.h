@@ -5,7 +5,9 @@
 // histogram search over 100,000 clips is one vectorised pass. Exact DTW searches screen every
 // clip by its segment summary (internal/segment_summaries.h), then visit the survivors from the
 // lowest bound up through LB_Keogh and early-abandoning DTW (internal/exact_dtw_search.h). A
-// filter is checked only for clips that survive the cheaper bounds.
+// filter is checked only for clips that survive the cheaper bounds. A search that asks for more
+// than one thread shares its work with the index's pool of helper threads (one per further
+// core), which concurrent searches share too.
 //
 // Thread safety: all methods may be called concurrently. Searches take a shared lock;
 // Upsert/Remove/Reset take an exclusive one, so a search sees the index either before or after
@@ -21,6 +23,7 @@
 #include <memory>
 #include <mutex>
 #include <shared_mutex>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -30,6 +33,7 @@
 #include "search/internal/segment_summaries.h"
 #include "search/query.h"
 #include "search/subsequence_search.h"
+#include "util/parallel.h"
 
 namespace motionq::search {
 
@@ -78,6 +82,8 @@ class ClipIndex {
   HistogramIndex histograms_;
   internal::SegmentSummaries summaries_;
   std::unordered_map<std::int64_t, std::shared_ptr<const IndexedClipInfo>> clips_;
+  // Helpers for searches that ask for more than one thread: one per further core.
+  mutable WorkerPool pool_{static_cast<int>(std::thread::hardware_concurrency()) - 1};
 };
 
 }  // namespace motionq::search

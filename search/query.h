@@ -53,7 +53,8 @@ struct SearchOptions {
   double band_fraction = kDefaultBand;
   IndexFilter filter;
   std::optional<std::int64_t> exclude;  // e.g. the query clip itself
-  // Threads one exact search may use (the calling one included).
+  // Threads one exact search may use (the calling one included; at most one per core). They
+  // share both the summary pass and the DTW.
   int threads = 1;
 };
 

@@ -6,7 +6,6 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <thread>
 
 #include "core/dtw.h"
 #include "search/internal/batch_dtw.h"
@@ -87,8 +86,8 @@ class Cascade {
  public:
   Cascade(std::span<const Point> query, int k, double band_fraction,
           const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of,
-          int threads)
-      : query_(query), sequence_of_(sequence_of), top_(std::max(k, 1)) {
+          WorkerPool& pool, int threads)
+      : query_(query), sequence_of_(sequence_of), pool_(pool), top_(std::max(k, 1)) {
     for (int t = 0; t < std::max(1, threads); ++t) {
       workers_.push_back(std::make_unique<Worker>(static_cast<int>(query.size()), band_fraction));
     }
@@ -100,12 +99,7 @@ class Cascade {
                     std::size_t last) {
     next_ = first;
     stop_ = last;
-    std::vector<std::thread> helpers;
-    for (std::size_t t = 1; t < workers_.size(); ++t) {
-      helpers.emplace_back([&, t] { Work(screened, *workers_[t]); });
-    }
-    Work(screened, *workers_[0]);
-    for (std::thread& helper : helpers) helper.join();
+    pool_.Run(static_cast<int>(workers_.size()), [&](int t) { Work(screened, *workers_[t]); });
     return std::min(stop_.load(), last);
   }
 
@@ -206,6 +200,7 @@ class Cascade {
 
   const std::span<const Point> query_;
   const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of_;
+  WorkerPool& pool_;
   TopK top_;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::atomic<std::size_t> next_{0}, stop_{0};
@@ -217,10 +212,10 @@ class Cascade {
 template <typename Point>
 std::vector<Neighbor> ExactDtwSearch(
     std::span<const Point> query, std::vector<ScreenedClip>& screened, int k, double band_fraction,
-    const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of, int threads,
-    SearchStats* stats) {
+    const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of, WorkerPool& pool,
+    int threads, SearchStats* stats) {
   if (k <= 0 || query.empty()) return {};
-  Cascade<Point> cascade(query, k, band_fraction, sequence_of, threads);
+  Cascade<Point> cascade(query, k, band_fraction, sequence_of, pool, threads);
   std::size_t begin = 0, end = screened.size();
   // Rounds: the next batch of smallest bounds, sorted and visited; what the k-th distance then
   // prunes is dropped before the next round. Rounds grow so that a poor first threshold costs
@@ -251,9 +246,11 @@ std::vector<Neighbor> ExactDtwSearch(
 
 template std::vector<Neighbor> ExactDtwSearch<FeaturePoint>(
     std::span<const FeaturePoint>, std::vector<ScreenedClip>&, int, double,
-    const std::function<std::span<const FeaturePoint>(const ScreenedClip&)>&, int, SearchStats*);
+    const std::function<std::span<const FeaturePoint>(const ScreenedClip&)>&, WorkerPool&, int,
+    SearchStats*);
 template std::vector<Neighbor> ExactDtwSearch<Symbol>(
     std::span<const Symbol>, std::vector<ScreenedClip>&, int, double,
-    const std::function<std::span<const Symbol>(const ScreenedClip&)>&, int, SearchStats*);
+    const std::function<std::span<const Symbol>(const ScreenedClip&)>&, WorkerPool&, int,
+    SearchStats*);
 
 }  // namespace motionq::search::internal

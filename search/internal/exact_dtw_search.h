@@ -9,7 +9,8 @@
 // a relative 1e-4 (their rounding is below 2e-6); DTW abandons above it by a relative 1e-9.
 // Neither changes any result, they only prune slightly less.
 //
-// Thread safety: `sequence_of` is called from up to `threads` threads at once.
+// Thread safety: `sequence_of` is called from up to `threads` threads of `pool` at once (the
+// caller's included).
 #ifndef MOTIONQ_SEARCH_INTERNAL_EXACT_DTW_SEARCH_H_
 #define MOTIONQ_SEARCH_INTERNAL_EXACT_DTW_SEARCH_H_
 
@@ -21,6 +22,7 @@
 #include "core/knn.h"
 #include "search/internal/segment_summaries.h"
 #include "search/query.h"
+#include "util/parallel.h"
 
 namespace motionq::search::internal {
 
@@ -29,8 +31,8 @@ namespace motionq::search::internal {
 template <typename Point>
 std::vector<Neighbor> ExactDtwSearch(
     std::span<const Point> query, std::vector<ScreenedClip>& screened, int k, double band_fraction,
-    const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of, int threads,
-    SearchStats* stats);
+    const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of, WorkerPool& pool,
+    int threads, SearchStats* stats);
 
 }  // namespace motionq::search::internal
 

@@ -1,6 +1,7 @@
 #include "search/internal/segment_summaries.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <climits>
 #include <cmath>
@@ -18,6 +19,8 @@ constexpr int kSegments = SegmentSummaries::kSegments;
 constexpr int kSlices = SegmentSummaries::kQuerySlices;
 constexpr int kLanes = SegmentSummaries::kLanes;
 constexpr int kGroups = SegmentSummaries::kGroups;
+// Blocks a thread takes at a time in a bound pass.
+constexpr std::size_t kBlocksPerTake = 32;
 // The shortest clip of each group: about sqrt(2) apart, so that a group's reach is close to that of
 // each of its clips.
 constexpr std::array<int, kGroups> kGroupLength = {1,  2,  3,  4,  5,  7,   9,   12,  17,
@@ -302,8 +305,47 @@ void SegmentSummaries::Reserve(std::span<const IndexedClipInfo> clips) {
   where_.reserve(where_.size() + stored);
 }
 
+template <typename BlockBounds>
+void SegmentSummaries::BoundEveryBlock(std::vector<ScreenedClip>& out, WorkerPool& pool,
+                                       int threads, const BlockBounds& block_bounds) const {
+  struct Take {
+    int group;
+    std::size_t first_block, end_block;
+    std::size_t out_at;  // of the first block's first lane
+  };
+  std::vector<Take> takes;
+  std::size_t at = out.size();
+  for (int g = 0; g < kGroups; ++g) {
+    const Group& group = groups_[g];
+    for (std::size_t b = 0; b < group.blocks.size(); b += kBlocksPerTake) {
+      takes.push_back({g, b, std::min(b + kBlocksPerTake, group.blocks.size()), at + b * kLanes});
+    }
+    at += group.ids.size();
+  }
+  out.resize(at);
+  std::atomic<std::size_t> next{0};
+  const int parts = static_cast<int>(std::min<std::size_t>(std::max(1, threads), takes.size()));
+  pool.Run(parts, [&](int part) {
+    for (std::size_t t = next++; t < takes.size(); t = next++) {
+      const Take& take = takes[t];
+      const Group& group = groups_[take.group];
+      for (std::size_t b = take.first_block; b < take.end_block; ++b) {
+        float bounds[kLanes];
+        block_bounds(part, take.group, b, bounds);
+        const std::size_t first = b * kLanes;
+        const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - first);
+        ScreenedClip* to = out.data() + take.out_at + (first - take.first_block * kLanes);
+        for (std::size_t l = 0; l < lanes; ++l) {
+          to[l] = {bounds[l], group.ids[first + l], group.clips[first + l]};
+        }
+      }
+    }
+  });
+}
+
 void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,
-                                     std::vector<ScreenedClip>& out) const {
+                                     std::vector<ScreenedClip>& out, WorkerPool& pool,
+                                     int threads) const {
   const int n = static_cast<int>(query.size());
   if (n == 0) return;
   int slice_rows[kSlices] = {};
@@ -327,12 +369,10 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
     if (slice_rows[r] > 0) slice_of_term[t++] = r;
   }
   const RangeBoxes query_boxes(query);
-  auto table = std::make_unique<BlockTable>();
-  float bounds[kLanes];
+  auto group_terms = std::make_unique<std::array<QueryTerms, kGroups>>();
   for (int g = 0; g < kGroups; ++g) {
-    const Group& group = groups_[g];
-    if (group.ids.empty()) continue;
-    QueryTerms terms;
+    if (groups_[g].ids.empty()) continue;
+    QueryTerms& terms = (*group_terms)[g];
     terms.term_count = SliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms.terms);
     for (int t = 0; t < terms.term_count; ++t) {
       terms.max_level = std::max(terms.max_level, terms.terms[t].level);
@@ -356,18 +396,19 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
         terms.envelope_hi[s][d] = box.hi[d];
       }
     }
-    for (std::size_t b = 0; b < group.blocks.size(); ++b) {
-      const Block& block = group.blocks[b];
-      BlockFeatureBounds(block.lo, block.hi, block.count, block.length, terms, *table, bounds);
-      const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - b * kLanes);
-      for (std::size_t l = 0; l < lanes; ++l)
-        out.push_back({bounds[l], group.ids[b * kLanes + l], group.clips[b * kLanes + l]});
-    }
   }
+  std::vector<std::unique_ptr<BlockTable>> tables(std::max(1, threads));
+  for (auto& table : tables) table = std::make_unique<BlockTable>();
+  BoundEveryBlock(out, pool, threads, [&](int part, int g, std::size_t b, float* bounds) {
+    const Block& block = groups_[g].blocks[b];
+    BlockFeatureBounds(block.lo, block.hi, block.count, block.length, (*group_terms)[g],
+                       *tables[part], bounds);
+  });
 }
 
 void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_fraction,
-                                    std::vector<ScreenedClip>& out) const {
+                                    std::vector<ScreenedClip>& out, WorkerPool& pool,
+                                    int threads) const {
   const int n = static_cast<int>(query.size());
   if (n == 0) return;
   int slice_rows[kSlices] = {};
@@ -386,38 +427,41 @@ void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_f
   for (int bits = 0; bits < 64; ++bits) {
     disjoint_parts[bits] = ((bits & 3) == 0) + ((bits & 12) == 0) + ((bits & 48) == 0);
   }
-  for (int g = 0; g < kGroups; ++g) {
-    const Group& group = groups_[g];
-    if (group.ids.empty()) continue;
+  struct Terms {
     SliceTerm terms[kSlices];
-    const int term_count = SliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms);
-    for (std::size_t b = 0; b < group.blocks.size(); ++b) {
-      const Block& block = group.blocks[b];
-      std::uint8_t table[kLevels][kSegments][kLanes];
-      for (int s = 0; s < kSegments; ++s) {
-        for (int l = 0; l < kLanes; ++l) table[0][s][l] = block.symbols[s][l];
-      }
-      for (int k = 1; k < kLevels; ++k) {
-        for (int s = 0; s + (1 << k) <= kSegments; ++s) {
-          for (int l = 0; l < kLanes; ++l) {
-            table[k][s][l] = table[k - 1][s][l] | table[k - 1][s + (1 << (k - 1))][l];
-          }
+    int count = 0;
+  };
+  auto group_terms = std::make_unique<std::array<Terms, kGroups>>();
+  for (int g = 0; g < kGroups; ++g) {
+    if (groups_[g].ids.empty()) continue;
+    Terms& terms = (*group_terms)[g];
+    terms.count = SliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms.terms);
+  }
+  BoundEveryBlock(out, pool, threads, [&](int, int g, std::size_t b, float* bounds) {
+    const Block& block = groups_[g].blocks[b];
+    const Terms& terms = (*group_terms)[g];
+    std::uint8_t table[kLevels][kSegments][kLanes];
+    for (int s = 0; s < kSegments; ++s) {
+      for (int l = 0; l < kLanes; ++l) table[0][s][l] = block.symbols[s][l];
+    }
+    for (int k = 1; k < kLevels; ++k) {
+      for (int s = 0; s + (1 << k) <= kSegments; ++s) {
+        for (int l = 0; l < kLanes; ++l) {
+          table[k][s][l] = table[k - 1][s][l] | table[k - 1][s + (1 << (k - 1))][l];
         }
-      }
-      const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - b * kLanes);
-      for (std::size_t l = 0; l < lanes; ++l) {
-        float total = 0;
-        for (int t = 0; t < term_count; ++t) {
-          const SliceTerm& term = terms[t];
-          const std::uint8_t present =
-              table[term.level][term.first][l] | table[term.level][term.second][l];
-          total += term.rows * disjoint_parts[present & slice_bits[slice_of_term[t]]];
-        }
-        out.push_back({total / (n + block.length[l]), group.ids[b * kLanes + l],
-                       group.clips[b * kLanes + l]});
       }
     }
-  }
+    for (int l = 0; l < kLanes; ++l) {
+      float total = 0;
+      for (int t = 0; t < terms.count; ++t) {
+        const SliceTerm& term = terms.terms[t];
+        const std::uint8_t present =
+            table[term.level][term.first][l] | table[term.level][term.second][l];
+        total += term.rows * disjoint_parts[present & slice_bits[slice_of_term[t]]];
+      }
+      bounds[l] = total / (n + block.length[l]);
+    }
+  });
 }
 
 }  // namespace motionq::search::internal

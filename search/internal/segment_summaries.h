@@ -16,6 +16,7 @@
 // built per block.
 //
 // Not synchronised: the bounds may be computed concurrently; Add/Remove/Clear need exclusion.
+// A bound pass may split its blocks over `threads` threads of a WorkerPool.
 #ifndef MOTIONQ_SEARCH_INTERNAL_SEGMENT_SUMMARIES_H_
 #define MOTIONQ_SEARCH_INTERNAL_SEGMENT_SUMMARIES_H_
 
@@ -29,6 +30,7 @@
 #include "core/internal/cache_line_allocator.h"
 #include "core/symbol.h"
 #include "search/indexed_clip.h"
+#include "util/parallel.h"
 
 namespace motionq::search::internal {
 
@@ -56,11 +58,12 @@ class SegmentSummaries {
   void Reserve(std::span<const IndexedClipInfo> clips);
   std::size_t size() const { return where_.size(); }
 
-  // (bound, id, entry) of every stored clip, appended to `out` in no particular order.
+  // (bound, id, entry) of every stored clip, appended to `out` in no particular order, on up
+  // to `threads` threads of `pool` (the caller's included).
   void FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,
-                     std::vector<ScreenedClip>& out) const;
+                     std::vector<ScreenedClip>& out, WorkerPool& pool, int threads) const;
   void SymbolBounds(std::span<const Symbol> query, double band_fraction,
-                    std::vector<ScreenedClip>& out) const;
+                    std::vector<ScreenedClip>& out, WorkerPool& pool, int threads) const;
 
  private:
   // One block of kLanes clips. Empty segments and padding lanes hold empty boxes (lo > hi),
@@ -86,6 +89,11 @@ class SegmentSummaries {
   };
 
   static int GroupOf(int length);
+  // Appends every stored clip to `out` with the bound block_bounds(part, group, block, bounds)
+  // writes for the lanes of its block; `part` (below `threads`) names the thread's scratch.
+  template <typename BlockBounds>
+  void BoundEveryBlock(std::vector<ScreenedClip>& out, WorkerPool& pool, int threads,
+                       const BlockBounds& block_bounds) const;
   static void ClearLane(Block& block, std::size_t lane);
   void WriteLane(Group& group, std::size_t lane, std::span<const FeaturePoint> features,
                  std::span<const Symbol> symbols);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <future>
+#include <mutex>
 #include <set>
 #include <thread>
 #include <vector>
@@ -39,6 +41,58 @@ TEST(ParallelForTest, NoWorkCallsNothing) {
   int calls = 0;
   ParallelFor(0, 4, [&](std::size_t) { ++calls; });
   EXPECT_EQ(calls, 0);
+}
+
+TEST(WorkerPoolTest, EveryPartRunsOnceForCallersAtOnce) {
+  WorkerPool pool(2);
+  std::vector<std::thread> callers;
+  std::vector<std::vector<std::atomic<int>>> runs(4);
+  for (auto& caller_runs : runs) caller_runs = std::vector<std::atomic<int>>(50);
+  for (std::size_t c = 0; c < runs.size(); ++c) {
+    callers.emplace_back([&, c] {
+      for (int round = 0; round < 100; ++round) {
+        pool.Run(static_cast<int>(runs[c].size()), [&](int part) { ++runs[c][part]; });
+      }
+    });
+  }
+  for (std::thread& caller : callers) caller.join();
+  for (const auto& caller_runs : runs) {
+    for (const std::atomic<int>& count : caller_runs) ASSERT_EQ(count, 100);
+  }
+}
+
+// A helper busy with another caller's part does not hold this caller up: the caller runs the
+// part itself.
+TEST(WorkerPoolTest, PartsNoHelperTakesRunOnTheCaller) {
+  WorkerPool pool(1);
+  std::promise<void> helper_inside, release;
+  std::shared_future<void> inside = helper_inside.get_future().share();
+  std::shared_future<void> released = release.get_future().share();
+  std::thread other([&] {
+    const std::thread::id other_id = std::this_thread::get_id();
+    // The other caller's part waits for the helper to take the second one.
+    pool.Run(2, [&](int) {
+      if (std::this_thread::get_id() == other_id) {
+        inside.wait();
+      } else {
+        helper_inside.set_value();
+        released.wait();
+      }
+    });
+  });
+  inside.wait();
+  std::set<std::thread::id> seen;
+  pool.Run(3, [&](int) { seen.insert(std::this_thread::get_id()); });
+  EXPECT_EQ(seen, std::set<std::thread::id>{std::this_thread::get_id()});
+  release.set_value();
+  other.join();
+}
+
+TEST(WorkerPoolTest, WithoutHelpersTheCallerRunsEveryPart) {
+  WorkerPool pool(0);
+  std::vector<int> order;
+  pool.Run(5, [&](int part) { order.push_back(part); });
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4}));
 }
 
 }  // namespace

@@ -53,6 +53,7 @@ TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
   // Removals move lanes around; the moved clips must keep their own summaries.
   for (int id = 0; id < 300; id += 7) ASSERT_TRUE(summaries.Remove(id));
   EXPECT_FALSE(summaries.Remove(0));
+  WorkerPool serial(0);
   int tight = 0, tight_symbols = 0, pairs = 0;
   for (int trial = 0; trial < 8; ++trial) {
     const int length = RandomLength(random);
@@ -60,8 +61,8 @@ TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
     const auto query_symbols = RandomRuns(random, length);
     for (double band : kBands) {
       std::vector<ScreenedClip> screened, screened_symbols;
-      summaries.FeatureBounds(query, band, screened);
-      summaries.SymbolBounds(query_symbols, band, screened_symbols);
+      summaries.FeatureBounds(query, band, screened, serial, 1);
+      summaries.SymbolBounds(query_symbols, band, screened_symbols, serial, 1);
       ASSERT_EQ(screened.size(), summaries.size());
       ASSERT_EQ(screened_symbols.size(), summaries.size());
       for (const ScreenedClip& clip : screened) {
@@ -88,6 +89,42 @@ TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
   // Not vacuous: on random walks the bound is often a good part of the distance.
   EXPECT_GT(tight, pairs / 4);
   EXPECT_GT(tight_symbols, pairs / 10);
+}
+
+// Several threads share out the blocks; every clip keeps its place and its bound.
+TEST(SegmentSummariesTest, ThreadsGiveTheSerialBounds) {
+  std::mt19937_64 random(15);
+  SegmentSummaries summaries;
+  std::vector<IndexedClipInfo> clips(5000);
+  for (int id = 0; id < 5000; ++id) {
+    const int length = RandomLength(random);
+    clips[id].clip_id = id;
+    clips[id].features = RandomWalk(random, length);
+    clips[id].symbols = RandomRuns(random, length);
+    summaries.Add(clips[id]);
+  }
+  WorkerPool pool(3);
+  const auto query = RandomWalk(random, 80);
+  const auto query_symbols = RandomRuns(random, 80);
+  const auto same = [](const std::vector<ScreenedClip>& a, const std::vector<ScreenedClip>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].id, b[i].id) << i;
+      ASSERT_EQ(a[i].bound, b[i].bound) << i;
+      ASSERT_EQ(a[i].clip, b[i].clip) << i;
+    }
+  };
+  // Appended after what `out` holds.
+  std::vector<ScreenedClip> serial(1), parallel(1);
+  summaries.FeatureBounds(query, 0.2, serial, pool, 1);
+  summaries.FeatureBounds(query, 0.2, parallel, pool, 4);
+  ASSERT_EQ(serial.size(), 5001u);
+  same(serial, parallel);
+  serial.assign(1, {}), parallel.assign(1, {});
+  summaries.SymbolBounds(query_symbols, 0.2, serial, pool, 1);
+  summaries.SymbolBounds(query_symbols, 0.2, parallel, pool, 4);
+  ASSERT_EQ(serial.size(), 5001u);
+  same(serial, parallel);
 }
 
 }  // namespace
