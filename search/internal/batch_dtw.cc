@@ -15,17 +15,21 @@ namespace {
 constexpr int kLanes = kBatchLanes;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// One batch laid out lane-minor ([row or column][lane]) for the kernel.
+// One batch laid out lane-minor ([row or column][lane]) for the kernel. The candidates' points are
+// transposed as the rows reach their columns, and their windows read row by row, so a batch
+// whose lanes are abandoned early costs little to set up.
 struct Batch {
-  int n = 0;                              // query rows
-  int columns = 0;                        // the longest candidate's windows
-  bool l1 = false;                        // local cost: L1 (symbols) or Euclidean (features) norm
-  std::vector<float> query;               // [n][3]
-  std::vector<float> points;              // [columns][3][kLanes]
-  std::vector<std::int32_t> lo, hi;       // [n][kLanes]; an empty window (lo > hi) when unused
-  std::vector<int> union_lo, union_hi;    // [n]: the columns some lane visits
-  std::vector<double> abandon;            // [kLanes]
-  std::vector<std::int32_t> length;       // [kLanes]
+  int n = 0;                                    // query rows
+  int columns = 0;                              // the longest candidate's windows
+  bool l1 = false;                              // local cost: L1 (symbols) or Euclidean norm
+  std::vector<float> query;                     // [n][3]
+  std::vector<float> points;                    // [columns][3][kLanes], valid below `ready`
+  int ready = 0;                                // columns transposed
+  void (*transpose)(Batch&, int from, int to);  // writes columns [from, to) of `points`
+  const void* lane_points[kLanes] = {};         // each lane's candidate points
+  const BandWindows* windows[kLanes] = {};      // null for an unused lane
+  double abandon[kLanes] = {};
+  std::int32_t length[kLanes] = {};       // 0 for an unused lane
   std::vector<double> previous, current;  // [columns + 1][kLanes], column j at j + 1
 };
 
@@ -47,12 +51,11 @@ static_assert(kLanes == 2 * kHalf);
 // them, widened to double; +infinity outside a lane's window, so that such cells are +infinity
 // without a select in the recurrence (infinity plus anything here is infinity). Always inlined,
 // so that it is compiled for the instruction set of the kernel that calls it.
-[[gnu::always_inline]] inline void Costs(const Batch& batch, int i, int j, double* cost) {
+[[gnu::always_inline]] inline void Costs(const Batch& batch, int i, int j, const std::int32_t* lo,
+                                         const std::int32_t* hi, double* cost) {
   const float* q = batch.query.data() + 3 * i;
   const float q0 = q[0], q1 = q[1], q2 = q[2];
   const float* x = batch.points.data() + static_cast<std::size_t>(j) * 3 * kLanes;
-  const std::int32_t* lo = batch.lo.data() + static_cast<std::size_t>(i) * kLanes;
-  const std::int32_t* hi = batch.hi.data() + static_cast<std::size_t>(i) * kLanes;
   float single[kLanes];
   if (batch.l1) {
     for (int l = 0; l < kLanes; ++l) {
@@ -77,71 +80,110 @@ static_assert(kLanes == 2 * kHalf);
   double* previous = batch.previous.data();
   double* current = batch.current.data();
   const Doubles infinity = Doubles{} + kInfinity;
+  const auto cell = [](double* row, int j) {
+    return row + static_cast<std::size_t>(j + 1) * kLanes;
+  };
+  const auto mark_outside = [&](double* row, int j) {
+    Store(cell(row, j), infinity);
+    Store(cell(row, j) + kHalf, infinity);
+  };
   bool alive[kLanes];
   int alive_count = 0;
   for (int l = 0; l < kLanes; ++l) alive_count += (alive[l] = batch.length[l] > 0);
-
-  // Row 0: each lane's path runs along it up to its window's end.
-  {
-    Doubles sum[2] = {};
-    alignas(64) double cost[kLanes];
-    for (int j = 0; j <= batch.union_hi[0]; ++j) {
-      Costs(batch, 0, j, cost);
-      double* cell = previous + static_cast<std::size_t>(j + 1) * kLanes;
-      sum[0] += Load(cost);
-      sum[1] += Load(cost + kHalf);
-      Store(cell, sum[0]);
-      Store(cell + kHalf, sum[1]);
-    }
+  // Row i's windows; a lane out of the race has an empty one. The columns they span, `first` to
+  // `last`, only move right as i grows.
+  alignas(64) std::int32_t lo[kLanes], hi[kLanes];
+  int first = 0, last = -1;
+  const auto windows_of_row = [&](int i) {
+    first = batch.columns;
+    last = -1;
     for (int l = 0; l < kLanes; ++l) {
-      if (alive[l] && previous[kLanes + l] > batch.abandon[l]) {
-        alive[l] = false;
-        --alive_count;
+      lo[l] = alive[l] ? batch.windows[l]->lo[i] : 1;
+      hi[l] = alive[l] ? batch.windows[l]->hi[i] : 0;
+      if (alive[l]) {
+        first = std::min(first, lo[l]);
+        last = std::max(last, hi[l]);
       }
     }
-  }
-  for (int i = 1; i < n && alive_count > 0; ++i) {
-    const int first = batch.union_lo[i], last = batch.union_hi[i];
-    // The rows' ranges never move left, so of the cells an older row left in `current`, the next
-    // row reads only the one left of this row's range (as its diagonal); cells right of it were
-    // never written.
-    if (first > 0) {
-      double* stale = current + static_cast<std::size_t>(first) * kLanes;
-      Store(stale, infinity);
-      Store(stale + kHalf, infinity);
+    if (last >= batch.ready) {
+      const int to = std::min(batch.columns, std::max(last + 1, batch.ready + 2 * kLanes));
+      batch.transpose(batch, batch.ready, to);
+      batch.ready = to;
     }
-    // Two halves of eight lanes, two independent chains.
-    Doubles left0 = infinity, left1 = infinity, row_min0 = infinity, row_min1 = infinity;
-    alignas(64) double cost[kLanes];
-    for (int j = first; j <= last; ++j) {
-      Costs(batch, i, j, cost);
-      const double* up = previous + static_cast<std::size_t>(j + 1) * kLanes;
-      const double* diagonal = previous + static_cast<std::size_t>(j) * kLanes;
-      double* cell = current + static_cast<std::size_t>(j + 1) * kLanes;
-      left0 = Min(Min(Load(up), Load(diagonal)), left0) + Load(cost);
-      left1 = Min(Min(Load(up + kHalf), Load(diagonal + kHalf)), left1) + Load(cost + kHalf);
-      Store(cell, left0);
-      Store(cell + kHalf, left1);
-      row_min0 = Min(row_min0, left0);
-      row_min1 = Min(row_min1, left1);
-    }
-    const Doubles row_min[2] = {row_min0, row_min1};
-    alignas(64) double minimum[kLanes];
-    Store(minimum, row_min[0]);
-    Store(minimum + kHalf, row_min[1]);
+  };
+  const auto abandon_lanes_above = [&](const double* minimum) {
     for (int l = 0; l < kLanes; ++l) {
       if (alive[l] && minimum[l] > batch.abandon[l]) {
         alive[l] = false;
         --alive_count;
       }
     }
+  };
+
+  // Row 0: each lane's path runs along it up to its window's end.
+  mark_outside(previous, -1);
+  mark_outside(current, -1);
+  windows_of_row(0);
+  {
+    Doubles sum[2] = {};
+    alignas(64) double cost[kLanes];
+    for (int j = 0; j <= last; ++j) {
+      Costs(batch, 0, j, lo, hi, cost);
+      sum[0] += Load(cost);
+      sum[1] += Load(cost + kHalf);
+      Store(cell(previous, j), sum[0]);
+      Store(cell(previous, j) + kHalf, sum[1]);
+    }
+    abandon_lanes_above(cell(previous, 0));
+  }
+  int computed_last = last;  // of the row in `previous`
+  for (int i = 1; i < n && alive_count > 0; ++i) {
+    windows_of_row(i);
+    // Of the row above, this row reads the cells from its diagonal left of `first` to `last`;
+    // those the row above did not compute are +infinity.
+    mark_outside(current, first - 1);
+    for (int j = computed_last + 1; j <= last; ++j) mark_outside(previous, j);
+    // Two halves of eight lanes, two independent chains.
+    Doubles left0 = infinity, left1 = infinity, row_min0 = infinity, row_min1 = infinity;
+    alignas(64) double cost[kLanes];
+    for (int j = first; j <= last; ++j) {
+      Costs(batch, i, j, lo, hi, cost);
+      const double* up = cell(previous, j);
+      const double* diagonal = cell(previous, j - 1);
+      double* here = cell(current, j);
+      left0 = Min(Min(Load(up), Load(diagonal)), left0) + Load(cost);
+      left1 = Min(Min(Load(up + kHalf), Load(diagonal + kHalf)), left1) + Load(cost + kHalf);
+      Store(here, left0);
+      Store(here + kHalf, left1);
+      row_min0 = Min(row_min0, left0);
+      row_min1 = Min(row_min1, left1);
+    }
+    alignas(64) double minimum[kLanes];
+    Store(minimum, row_min0);
+    Store(minimum + kHalf, row_min1);
+    abandon_lanes_above(minimum);
+    computed_last = last;
     std::swap(previous, current);
   }
   for (int l = 0; l < kLanes; ++l) {
     const int m = batch.length[l];
     if (m == 0) continue;
-    const double total = previous[static_cast<std::size_t>(m) * kLanes + l];
-    out[l] = !alive[l] || total > batch.abandon[l] ? kInfinity : total / (n + m);
+    const double total = alive[l] ? cell(previous, m - 1)[l] : kInfinity;
+    out[l] = total > batch.abandon[l] ? kInfinity : total / (n + m);
+  }
+}
+
+template <typename Points, typename Point>
+void Transpose(Batch& batch, int from, int to) {
+  for (int j = from; j < to; ++j) {
+    float* column = batch.points.data() + static_cast<std::size_t>(j) * 3 * kLanes;
+    for (int l = 0; l < kLanes; ++l) {
+      const Point* points = static_cast<const Point*>(batch.lane_points[l]);
+      const bool inside = j < batch.length[l];
+      for (int d = 0; d < 3; ++d) {
+        column[d * kLanes + l] = inside ? Points::Coordinate(points[j], d) : 0.0f;
+      }
+    }
   }
 }
 
@@ -160,34 +202,19 @@ void Prepare(std::span<const Point> query, std::span<const BatchCandidate<Point>
   for (int i = 0; i < n; ++i) {
     for (int d = 0; d < 3; ++d) batch.query[3 * i + d] = Points::Coordinate(query[i], d);
   }
-  batch.points.assign(static_cast<std::size_t>(columns) * 3 * kLanes, 0.0f);
-  batch.lo.assign(static_cast<std::size_t>(n) * kLanes, 1);
-  batch.hi.assign(static_cast<std::size_t>(n) * kLanes, 0);
-  batch.abandon.assign(kLanes, -1.0);
-  batch.length.assign(kLanes, 0);
-  batch.union_lo.assign(n, columns);
-  batch.union_hi.assign(n, -1);
-  for (std::size_t l = 0; l < candidates.size(); ++l) {
-    const BatchCandidate<Point>& candidate = candidates[l];
-    const int m = static_cast<int>(candidate.points.size());
-    batch.length[l] = m;
-    batch.abandon[l] = candidate.abandon_above;
-    for (int j = 0; j < m; ++j) {
-      for (int d = 0; d < 3; ++d) {
-        batch.points[(static_cast<std::size_t>(j) * 3 + d) * kLanes + l] =
-            Points::Coordinate(candidate.points[j], d);
-      }
-    }
-    for (int i = 0; i < n; ++i) {
-      const int lo = candidate.windows->lo[i], hi = candidate.windows->hi[i];
-      batch.lo[static_cast<std::size_t>(i) * kLanes + l] = lo;
-      batch.hi[static_cast<std::size_t>(i) * kLanes + l] = hi;
-      batch.union_lo[i] = std::min(batch.union_lo[i], lo);
-      batch.union_hi[i] = std::max(batch.union_hi[i], hi);
-    }
+  batch.points.resize(static_cast<std::size_t>(columns) * 3 * kLanes);
+  batch.ready = 0;
+  batch.transpose = &Transpose<Points, Point>;
+  for (int l = 0; l < kLanes; ++l) {
+    const bool used = l < static_cast<int>(candidates.size());
+    batch.lane_points[l] = used ? candidates[l].points.data() : nullptr;
+    batch.windows[l] = used ? candidates[l].windows : nullptr;
+    batch.abandon[l] = used ? candidates[l].abandon_above : -1.0;
+    batch.length[l] = used ? static_cast<std::int32_t>(candidates[l].points.size()) : 0;
   }
-  batch.previous.assign(static_cast<std::size_t>(columns + 1) * kLanes, kInfinity);
-  batch.current.assign(batch.previous.size(), kInfinity);
+  // Cells are written before they are read (RunBatch marks the ones outside a row).
+  batch.previous.resize(static_cast<std::size_t>(columns + 1) * kLanes);
+  batch.current.resize(batch.previous.size());
 }
 
 struct FeatureCoordinates {
