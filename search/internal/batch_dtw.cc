@@ -21,7 +21,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 struct Batch {
   int n = 0;                                    // query rows
   int columns = 0;                              // the longest candidate's windows
-  bool l1 = false;                              // local cost: L1 (symbols) or Euclidean norm
   std::vector<float> query;                     // [n][3]
   std::vector<float> points;                    // [columns][3][kLanes], valid below `ready`
   int ready = 0;                                // columns transposed
@@ -47,35 +46,35 @@ static_assert(kLanes == 2 * kHalf);
 [[gnu::always_inline]] inline void Store(double* at, Doubles x) { std::memcpy(at, &x, sizeof x); }
 [[gnu::always_inline]] inline Doubles Min(Doubles a, Doubles b) { return b < a ? b : a; }
 
-// The local costs of cells (i, j) of every lane, in single precision as core/dtw.cc computes
-// them, widened to double; +infinity outside a lane's window, so that such cells are +infinity
-// without a select in the recurrence (infinity plus anything here is infinity). Always inlined,
-// so that it is compiled for the instruction set of the kernel that calls it.
-[[gnu::always_inline]] inline void Costs(const Batch& batch, int i, int j, const std::int32_t* lo,
-                                         const std::int32_t* hi, double* cost) {
-  const float* q = batch.query.data() + 3 * i;
-  const float q0 = q[0], q1 = q[1], q2 = q[2];
-  const float* x = batch.points.data() + static_cast<std::size_t>(j) * 3 * kLanes;
-  float single[kLanes];
-  if (batch.l1) {
-    for (int l = 0; l < kLanes; ++l) {
-      single[l] =
-          std::abs(q0 - x[l]) + std::abs(q1 - x[kLanes + l]) + std::abs(q2 - x[2 * kLanes + l]);
-    }
-  } else {
+// The local costs of row i's cells in column j for every lane, in single precision as
+// core/dtw.cc computes them (L1 norm for symbols, Euclidean for features), widened to double;
+// +infinity outside a lane's window, so that such cells are +infinity without a select in the
+// recurrence (infinity plus anything here is infinity). Always inlined, so that it is compiled
+// for the instruction set of the kernel that calls it.
+template <bool kL1>
+struct RowCosts {
+  float q0, q1, q2;  // the query's row
+  const float* points;
+  const std::int32_t *lo, *hi;
+
+  [[gnu::always_inline]] inline void At(int j, double* cost) const {
+    const float* x = points + static_cast<std::size_t>(j) * 3 * kLanes;
+    float single[kLanes];
     for (int l = 0; l < kLanes; ++l) {
       const float d0 = q0 - x[l], d1 = q1 - x[kLanes + l], d2 = q2 - x[2 * kLanes + l];
-      single[l] = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+      single[l] =
+          kL1 ? std::abs(d0) + std::abs(d1) + std::abs(d2) : std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
     }
+    for (int l = 0; l < kLanes; ++l) {
+      const std::int32_t outside = (j - lo[l]) | (hi[l] - j);  // negative outside [lo, hi]
+      single[l] = outside < 0 ? std::numeric_limits<float>::infinity() : single[l];
+    }
+    for (int l = 0; l < kLanes; ++l) cost[l] = single[l];
   }
-  for (int l = 0; l < kLanes; ++l) {
-    const std::int32_t outside = (j - lo[l]) | (hi[l] - j);  // negative outside [lo, hi]
-    single[l] = outside < 0 ? std::numeric_limits<float>::infinity() : single[l];
-  }
-  for (int l = 0; l < kLanes; ++l) cost[l] = single[l];
-}
+};
 
-[[gnu::target_clones("avx512f", "avx2", "default")]] void RunBatch(Batch& batch, double* out) {
+template <bool kL1>
+[[gnu::always_inline]] inline void RunBatch(Batch& batch, double* out) {
   const int n = batch.n;
   double* previous = batch.previous.data();
   double* current = batch.current.data();
@@ -111,6 +110,10 @@ static_assert(kLanes == 2 * kHalf);
       batch.ready = to;
     }
   };
+  const auto costs_of_row = [&](int i) {
+    const float* q = batch.query.data() + 3 * static_cast<std::size_t>(i);
+    return RowCosts<kL1>{q[0], q[1], q[2], batch.points.data(), lo, hi};
+  };
   const auto abandon_lanes_above = [&](const double* minimum) {
     for (int l = 0; l < kLanes; ++l) {
       if (alive[l] && minimum[l] > batch.abandon[l]) {
@@ -125,10 +128,11 @@ static_assert(kLanes == 2 * kHalf);
   mark_outside(current, -1);
   windows_of_row(0);
   {
+    const RowCosts<kL1> costs = costs_of_row(0);
     Doubles sum[2] = {};
     alignas(64) double cost[kLanes];
     for (int j = 0; j <= last; ++j) {
-      Costs(batch, 0, j, lo, hi, cost);
+      costs.At(j, cost);
       sum[0] += Load(cost);
       sum[1] += Load(cost + kHalf);
       Store(cell(previous, j), sum[0]);
@@ -145,9 +149,10 @@ static_assert(kLanes == 2 * kHalf);
     for (int j = computed_last + 1; j <= last; ++j) mark_outside(previous, j);
     // Two halves of eight lanes, two independent chains.
     Doubles left0 = infinity, left1 = infinity, row_min0 = infinity, row_min1 = infinity;
+    const RowCosts<kL1> costs = costs_of_row(i);
     alignas(64) double cost[kLanes];
     for (int j = first; j <= last; ++j) {
-      Costs(batch, i, j, lo, hi, cost);
+      costs.At(j, cost);
       const double* up = cell(previous, j);
       const double* diagonal = cell(previous, j - 1);
       double* here = cell(current, j);
@@ -173,23 +178,32 @@ static_assert(kLanes == 2 * kHalf);
   }
 }
 
+[[gnu::target_clones("avx512f", "avx2", "default")]] void RunEuclideanBatch(Batch& batch,
+                                                                            double* out) {
+  RunBatch<false>(batch, out);
+}
+[[gnu::target_clones("avx512f", "avx2", "default")]] void RunL1Batch(Batch& batch, double* out) {
+  RunBatch<true>(batch, out);
+}
+
 template <typename Points, typename Point>
 void Transpose(Batch& batch, int from, int to) {
-  for (int j = from; j < to; ++j) {
-    float* column = batch.points.data() + static_cast<std::size_t>(j) * 3 * kLanes;
-    for (int l = 0; l < kLanes; ++l) {
-      const Point* points = static_cast<const Point*>(batch.lane_points[l]);
-      const bool inside = j < batch.length[l];
-      for (int d = 0; d < 3; ++d) {
-        column[d * kLanes + l] = inside ? Points::Coordinate(points[j], d) : 0.0f;
-      }
+  for (int l = 0; l < kLanes; ++l) {
+    const Point* points = static_cast<const Point*>(batch.lane_points[l]);
+    float* at = batch.points.data() + static_cast<std::size_t>(from) * 3 * kLanes + l;
+    const int inside = std::clamp(batch.length[l], from, to);
+    for (int j = from; j < inside; ++j, at += 3 * kLanes) {
+      for (int d = 0; d < 3; ++d) at[d * kLanes] = Points::Coordinate(points[j], d);
+    }
+    for (int j = inside; j < to; ++j, at += 3 * kLanes) {
+      for (int d = 0; d < 3; ++d) at[d * kLanes] = 0.0f;
     }
   }
 }
 
 template <typename Points, typename Point>
 void Prepare(std::span<const Point> query, std::span<const BatchCandidate<Point>> candidates,
-             bool l1, Batch& batch) {
+             Batch& batch) {
   const int n = static_cast<int>(query.size());
   int columns = 0;
   for (const auto& candidate : candidates) {
@@ -197,7 +211,6 @@ void Prepare(std::span<const Point> query, std::span<const BatchCandidate<Point>
   }
   batch.n = n;
   batch.columns = columns;
-  batch.l1 = l1;
   batch.query.resize(3 * static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     for (int d = 0; d < 3; ++d) batch.query[3 * i + d] = Points::Coordinate(query[i], d);
@@ -231,18 +244,18 @@ struct SymbolCoordinates {
 void BatchDtw(std::span<const FeaturePoint> query,
               std::span<const BatchCandidate<FeaturePoint>> candidates, double* out) {
   thread_local Batch batch;
-  Prepare<FeatureCoordinates>(query, candidates, /*l1=*/false, batch);
+  Prepare<FeatureCoordinates>(query, candidates, batch);
   double lanes[kLanes];
-  RunBatch(batch, lanes);
+  RunEuclideanBatch(batch, lanes);
   std::copy(lanes, lanes + candidates.size(), out);
 }
 
 void BatchDtw(std::span<const Symbol> query, std::span<const BatchCandidate<Symbol>> candidates,
               double* out) {
   thread_local Batch batch;
-  Prepare<SymbolCoordinates>(query, candidates, /*l1=*/true, batch);
+  Prepare<SymbolCoordinates>(query, candidates, batch);
   double lanes[kLanes];
-  RunBatch(batch, lanes);
+  RunL1Batch(batch, lanes);
   std::copy(lanes, lanes + candidates.size(), out);
 }
 
