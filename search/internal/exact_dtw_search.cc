@@ -60,12 +60,13 @@ class TopK {
   std::atomic<double> threshold_{kInfinity};
 };
 
-// DtwBand of the query against each candidate length, computed once per length; the windows
-// stay where they are for the cache's lifetime.
+// DtwBand of the query against each candidate length, computed once per length for all the
+// workers of a search; the windows stay where they are for the cache's lifetime.
 class BandCache {
  public:
   BandCache(int n, double band_fraction) : n_(n), band_fraction_(band_fraction) {}
   const BandWindows& For(int m) {
+    std::lock_guard lock(mutex_);
     if (m >= static_cast<int>(by_length_.size())) by_length_.resize(m + 1);
     std::unique_ptr<BandWindows>& windows = by_length_[m];
     if (windows == nullptr) {
@@ -78,7 +79,23 @@ class BandCache {
  private:
   const int n_;
   const double band_fraction_;
+  std::mutex mutex_;
   std::vector<std::unique_ptr<BandWindows>> by_length_;
+};
+
+// A worker's own view of the shared cache: the lengths it has met, without the lock.
+class WorkerBands {
+ public:
+  explicit WorkerBands(BandCache& shared) : shared_(shared) {}
+  const BandWindows& For(int m) {
+    if (m >= static_cast<int>(known_.size())) known_.resize(m + 1, nullptr);
+    if (known_[m] == nullptr) known_[m] = &shared_.For(m);
+    return *known_[m];
+  }
+
+ private:
+  BandCache& shared_;
+  std::vector<const BandWindows*> known_;
 };
 
 template <typename Point>
@@ -87,9 +104,13 @@ class Cascade {
   Cascade(std::span<const Point> query, int k, double band_fraction,
           const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of,
           WorkerPool& pool, int threads)
-      : query_(query), sequence_of_(sequence_of), pool_(pool), top_(std::max(k, 1)) {
+      : query_(query),
+        sequence_of_(sequence_of),
+        pool_(pool),
+        top_(std::max(k, 1)),
+        bands_(static_cast<int>(query.size()), band_fraction) {
     for (int t = 0; t < std::max(1, threads); ++t) {
-      workers_.push_back(std::make_unique<Worker>(static_cast<int>(query.size()), band_fraction));
+      workers_.push_back(std::make_unique<Worker>(bands_));
     }
   }
 
@@ -120,8 +141,8 @@ class Cascade {
     const BandWindows* windows;
   };
   struct Worker {
-    Worker(int n, double band_fraction) : bands(n, band_fraction) {}
-    BandCache bands;
+    explicit Worker(BandCache& shared) : bands(shared) {}
+    WorkerBands bands;
     std::vector<Candidate> screened;
   };
 
@@ -202,6 +223,7 @@ class Cascade {
   const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of_;
   WorkerPool& pool_;
   TopK top_;
+  BandCache bands_;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::atomic<std::size_t> next_{0}, stop_{0};
   std::atomic<std::int64_t> skipped_{0}, abandoned_{0}, computed_{0};
