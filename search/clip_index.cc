@@ -32,6 +32,9 @@ absl::Status Validate(const SearchQuery& query, const SearchOptions& options) {
   if (options.candidates < 0) {
     return absl::InvalidArgumentError("the number of candidates cannot be negative");
   }
+  if (options.threads < 0) {
+    return absl::InvalidArgumentError("the number of search threads cannot be negative");
+  }
   if (options.rerank == Rerank::kDtwFeatures && query.features.empty()) {
     return absl::InvalidArgumentError("the query has no window features to compare by DTW");
   }
@@ -123,6 +126,7 @@ std::vector<SearchHit> ClipIndex::HistogramSearch(const SearchQuery& query,
 std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const SearchOptions& options,
                                             SearchStats* stats) const {
   const bool symbols = options.rerank == Rerank::kDtwSymbols;
+  const int threads = options.threads == 0 ? pool_.helpers() + 1 : options.threads;
   std::vector<internal::ScreenedClip> screened;
   std::unordered_map<std::int64_t, double> histogram_distance;
   if (options.candidates > 0) {
@@ -135,11 +139,9 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
   } else {
     screened.reserve(summaries_.size());
     if (symbols) {
-      summaries_.SymbolBounds(query.symbols, options.band_fraction, screened, pool_,
-                              options.threads);
+      summaries_.SymbolBounds(query.symbols, options.band_fraction, screened, pool_, threads);
     } else {
-      summaries_.FeatureBounds(query.features, options.band_fraction, screened, pool_,
-                               options.threads);
+      summaries_.FeatureBounds(query.features, options.band_fraction, screened, pool_, threads);
     }
   }
   // Clips the search may rank: not excluded, passing the filter (the approximate candidates
@@ -158,7 +160,7 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
           const IndexedClipInfo* clip = admitted(screened_clip);
           return clip ? std::span<const Symbol>(clip->symbols) : std::span<const Symbol>();
         },
-        pool_, options.threads, stats);
+        pool_, threads, stats);
   } else {
     neighbors = internal::ExactDtwSearch<FeaturePoint>(
         query.features, screened, options.k, options.band_fraction,
@@ -167,7 +169,7 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
           return clip ? std::span<const FeaturePoint>(clip->features)
                       : std::span<const FeaturePoint>();
         },
-        pool_, options.threads, stats);
+        pool_, threads, stats);
   }
   const Histogram stored_query = AsStored(query.histogram);
   std::vector<SearchHit> hits;

@@ -53,9 +53,10 @@ struct SearchOptions {
   double band_fraction = kDefaultBand;
   IndexFilter filter;
   std::optional<std::int64_t> exclude;  // e.g. the query clip itself
-  // Threads one exact search may use (the calling one included; at most one per core). They
-  // share both the summary pass and the DTW.
-  int threads = 1;
+  // Threads one exact search may use (the calling one included; at most one per core), 0 for
+  // one per core. They share the summary pass and the DTW; cores busy with other searches
+  // leave a search to the threads it has, so concurrent searches do not wait for each other.
+  int threads = 0;
 };
 
 struct SearchHit {

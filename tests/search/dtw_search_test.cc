@@ -106,7 +106,7 @@ TEST(DtwSearchTest, ExactSearchEqualsBruteForce) {
         options.k = k;
         options.rerank = rerank;
         options.band_fraction = band;
-        options.threads = 1 + trial % 2;
+        options.threads = trial % 3;  // 0: one per core
         if (use_stored && trial % 4 == 0) options.exclude = stored.clip_id;
         if (trial % 3 == 0) options.filter.label = "walk";
         auto hits = index.Search(query, options, &stats);
@@ -168,6 +168,9 @@ TEST(DtwSearchTest, RejectsBadOptionsAndQueriesWithoutTheSequence) {
   }
   options.k = 10;
   options.band_fraction = 1.5;
+  EXPECT_EQ(index.Search(query, options).status().code(), absl::StatusCode::kInvalidArgument);
+  options.band_fraction = 0.2;
+  options.threads = -1;
   EXPECT_EQ(index.Search(query, options).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
