@@ -37,19 +37,27 @@ TEST(RangeBoxesTest, EqualTheDirectMinimaAndMaxima) {
   }
 }
 
-// Summary bounds are floats: they may exceed the distance by their rounding, which the search's
-// relative margin of 1e-4 absorbs.
-TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
-  std::mt19937_64 random(14);
-  SegmentSummaries summaries;
-  std::vector<IndexedClipInfo> clips(300);  // not resized: the summaries keep their addresses
-  for (int id = 0; id < 300; ++id) {
+// `count` clips of random walks and runs, ids 0..count-1, each added to `summaries`. The
+// vector is not resized afterwards: the summaries keep the clips' addresses.
+std::vector<IndexedClipInfo> AddRandomClips(std::mt19937_64& random, int count,
+                                            SegmentSummaries& summaries) {
+  std::vector<IndexedClipInfo> clips(count);
+  for (int id = 0; id < count; ++id) {
     const int length = RandomLength(random);
     clips[id].clip_id = id;
     clips[id].features = RandomWalk(random, length);
     clips[id].symbols = RandomRuns(random, length);
     summaries.Add(clips[id]);
   }
+  return clips;
+}
+
+// Summary bounds are floats: they may exceed the distance by their rounding, which the search's
+// relative margin of 1e-4 absorbs.
+TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
+  std::mt19937_64 random(14);
+  SegmentSummaries summaries;
+  const std::vector<IndexedClipInfo> clips = AddRandomClips(random, 300, summaries);
   // Removals move lanes around; the moved clips must keep their own summaries.
   for (int id = 0; id < 300; id += 7) ASSERT_TRUE(summaries.Remove(id));
   EXPECT_FALSE(summaries.Remove(0));
@@ -95,14 +103,7 @@ TEST(SegmentSummariesTest, BoundsNeverExceedTheDtwDistance) {
 TEST(SegmentSummariesTest, ThreadsGiveTheSerialBounds) {
   std::mt19937_64 random(15);
   SegmentSummaries summaries;
-  std::vector<IndexedClipInfo> clips(5000);
-  for (int id = 0; id < 5000; ++id) {
-    const int length = RandomLength(random);
-    clips[id].clip_id = id;
-    clips[id].features = RandomWalk(random, length);
-    clips[id].symbols = RandomRuns(random, length);
-    summaries.Add(clips[id]);
-  }
+  const std::vector<IndexedClipInfo> clips = AddRandomClips(random, 5000, summaries);
   WorkerPool pool(3);
   const auto query = RandomWalk(random, 80);
   const auto query_symbols = RandomRuns(random, 80);
