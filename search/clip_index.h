@@ -23,7 +23,6 @@
 #include <memory>
 #include <mutex>
 #include <shared_mutex>
-#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -83,7 +82,7 @@ class ClipIndex {
   internal::SegmentSummaries summaries_;
   std::unordered_map<std::int64_t, std::shared_ptr<const IndexedClipInfo>> clips_;
   // Helpers for searches that ask for more than one thread: one per further core.
-  mutable WorkerPool pool_{static_cast<int>(std::thread::hardware_concurrency()) - 1};
+  mutable WorkerPool pool_{UsableCores() - 1};
 };
 
 }  // namespace motionq::search

@@ -1,9 +1,7 @@
 #include "server/process_tuning.h"
 
-#include <algorithm>
-#include <thread>
-
 #include "absl/synchronization/mutex.h"
+#include "util/parallel.h"
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -18,7 +16,7 @@ void TuneProcessForServing() {
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
   // Each arena keeps its own freed memory, and gRPC runs calls on a pool of threads: with the
   // default of 8 arenas per core an upload usually lands on a cold one. One per core suffices.
-  mallopt(M_ARENA_MAX, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  mallopt(M_ARENA_MAX, UsableCores());
 #endif
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
 }

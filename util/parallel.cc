@@ -1,5 +1,7 @@
 #include "util/parallel.h"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 
@@ -68,6 +70,12 @@ void WorkerPool::HelperLoop() {
     lock.lock();
     if (--job->running == 0) job_done_.notify_all();
   }
+}
+
+int UsableCores() {
+  cpu_set_t cores;
+  if (sched_getaffinity(0, sizeof cores, &cores) == 0) return std::max(1, CPU_COUNT(&cores));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 void ParallelFor(std::size_t count, int threads, const std::function<void(std::size_t)>& body) {

@@ -45,6 +45,10 @@ class WorkerPool {
   bool stopping_ = false;
 };
 
+// The cores this process may run on (its CPU affinity, which container CPU sets restrict), at
+// least 1.
+int UsableCores();
+
 // Calls body(i) once for every i in [0, count), over `threads` threads (at least one: the
 // caller's), each taking the next index when it is done with one. Returns when all are done.
 void ParallelFor(std::size_t count, int threads, const std::function<void(std::size_t)>& body);

@@ -1,6 +1,7 @@
 #include "util/parallel.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <atomic>
 #include <future>
@@ -86,6 +87,29 @@ TEST(WorkerPoolTest, PartsNoHelperTakesRunOnTheCaller) {
   EXPECT_EQ(seen, std::set<std::thread::id>{std::this_thread::get_id()});
   release.set_value();
   other.join();
+}
+
+TEST(UsableCoresTest, AtLeastOneAndNoMoreThanTheMachineHas) {
+  EXPECT_GE(UsableCores(), 1);
+  const unsigned machine = std::thread::hardware_concurrency();
+  if (machine > 0) {
+    EXPECT_LE(UsableCores(), static_cast<int>(machine));
+  }
+}
+
+// A CPU set (taskset, a container's cpuset) is what counts, not the machine's cores.
+TEST(UsableCoresTest, FollowsTheCpuAffinity) {
+  cpu_set_t before;
+  ASSERT_EQ(sched_getaffinity(0, sizeof before, &before), 0);
+  int first = 0;
+  while (!CPU_ISSET(first, &before)) ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+  EXPECT_EQ(UsableCores(), 1);
+  ASSERT_EQ(sched_setaffinity(0, sizeof before, &before), 0);
+  EXPECT_EQ(UsableCores(), CPU_COUNT(&before));
 }
 
 TEST(WorkerPoolTest, WithoutHelpersTheCallerRunsEveryPart) {
