@@ -126,7 +126,8 @@ std::vector<SearchHit> ClipIndex::HistogramSearch(const SearchQuery& query,
 std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const SearchOptions& options,
                                             SearchStats* stats) const {
   const bool symbols = options.rerank == Rerank::kDtwSymbols;
-  const int threads = options.threads == 0 ? pool_.helpers() + 1 : options.threads;
+  const int cores = pool_.helpers() + 1;
+  const int threads = options.threads == 0 ? cores : std::min(options.threads, cores);
   std::vector<internal::ScreenedClip> screened;
   std::unordered_map<std::int64_t, double> histogram_distance;
   if (options.candidates > 0) {

@@ -89,8 +89,8 @@ template <bool kL1>
   bool alive[kLanes];
   int alive_count = 0;
   for (int l = 0; l < kLanes; ++l) alive_count += (alive[l] = batch.length[l] > 0);
-  // Row i's windows; a lane out of the race has an empty one. The columns they span, `first` to
-  // `last`, only move right as i grows.
+  // Row i's windows; a lane out of the race has an empty one. Of the columns they span, `first`
+  // to `last`, `first` only moves right as i grows; `last` falls back when lanes drop out.
   alignas(64) std::int32_t lo[kLanes], hi[kLanes];
   int first = 0, last = -1;
   const auto windows_of_row = [&](int i) {

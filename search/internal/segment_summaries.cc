@@ -311,14 +311,14 @@ void SegmentSummaries::BoundEveryBlock(std::vector<ScreenedClip>& out, WorkerPoo
   struct Take {
     int group;
     std::size_t first_block, end_block;
-    std::size_t out_at;  // of the first block's first lane
+    std::size_t group_at;  // where the group's first lane goes in `out`
   };
   std::vector<Take> takes;
   std::size_t at = out.size();
   for (int g = 0; g < kGroups; ++g) {
     const Group& group = groups_[g];
     for (std::size_t b = 0; b < group.blocks.size(); b += kBlocksPerTake) {
-      takes.push_back({g, b, std::min(b + kBlocksPerTake, group.blocks.size()), at + b * kLanes});
+      takes.push_back({g, b, std::min(b + kBlocksPerTake, group.blocks.size()), at});
     }
     at += group.ids.size();
   }
@@ -334,7 +334,7 @@ void SegmentSummaries::BoundEveryBlock(std::vector<ScreenedClip>& out, WorkerPoo
         block_bounds(part, take.group, b, bounds);
         const std::size_t first = b * kLanes;
         const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - first);
-        ScreenedClip* to = out.data() + take.out_at + (first - take.first_block * kLanes);
+        ScreenedClip* to = out.data() + take.group_at + first;
         for (std::size_t l = 0; l < lanes; ++l) {
           to[l] = {bounds[l], group.ids[first + l], group.clips[first + l]};
         }
@@ -398,7 +398,8 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
     }
   }
   std::vector<std::unique_ptr<BlockTable>> tables(std::max(1, threads));
-  for (auto& table : tables) table = std::make_unique<BlockTable>();
+  // Scratch: every level a pass reads is written first.
+  for (auto& table : tables) table = std::make_unique_for_overwrite<BlockTable>();
   BoundEveryBlock(out, pool, threads, [&](int part, int g, std::size_t b, float* bounds) {
     const Block& block = groups_[g].blocks[b];
     BlockFeatureBounds(block.lo, block.hi, block.count, block.length, (*group_terms)[g],
