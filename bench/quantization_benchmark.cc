@@ -102,7 +102,7 @@ Histogram FineHistogram(std::mt19937_64& rng) {
 // Arguments: clips, metric, coarse (0: uniform random bins, 1: CoarseHistogram), scan kernel.
 // Queries are stored histograms, as SearchById's are.
 void BM_HistogramKnn(benchmark::State& state) {
-  const auto kernel = static_cast<ScanKernel>(state.range(3));
+  const auto kernel = static_cast<InstructionSet>(state.range(3));
   if (!IsSupported(kernel)) {
     state.SkipWithError("scan kernel not supported by this CPU");
     return;
@@ -123,17 +123,18 @@ void BM_HistogramKnn(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
   state.SetLabel(std::string(HistogramMetricName(metric)) + (state.range(2) ? " coarse " : " ") +
-                 std::string(ScanKernelName(kernel)));
+                 std::string(InstructionSetName(kernel)));
 }
 // Every metric on the kernel this CPU runs fastest; chi-square (the default) on every kernel.
 void KnnArguments(benchmark::internal::Benchmark* benchmark) {
-  const auto fastest = static_cast<std::int64_t>(FastestScanKernel());
+  const auto fastest = static_cast<std::int64_t>(FastestInstructionSet());
   for (int metric = 0; metric < 4; ++metric) benchmark->Args({100000, metric, 0, fastest});
   benchmark->Args({100000, 0, 1, fastest});
-  for (ScanKernel kernel : {ScanKernel::kAvx512, ScanKernel::kAvx2, ScanKernel::kBaseline}) {
+  for (InstructionSet kernel :
+       {InstructionSet::kAvx512, InstructionSet::kAvx2, InstructionSet::kBaseline}) {
     if (!IsSupported(kernel)) continue;
     for (int coarse = 0; coarse < 2; ++coarse) {
-      if (kernel == FastestScanKernel() && coarse == 0) continue;  // listed above
+      if (kernel == FastestInstructionSet() && coarse == 0) continue;  // listed above
       benchmark->Args({100000, 2, coarse, static_cast<std::int64_t>(kernel)});
     }
   }

@@ -335,13 +335,13 @@ void ScanBaseline(HistogramMetric metric, const Store& store, const QueryBins& q
 using ScanFunction = void (*)(HistogramMetric, const Store&, const QueryBins&,
                               const internal::PruneLimit&, NearestSelector&);
 
-ScanFunction ScanFor(ScanKernel kernel) {
+ScanFunction ScanFor(InstructionSet kernel) {
   switch (kernel) {
-    case ScanKernel::kAvx2:
+    case InstructionSet::kAvx2:
       return ScanAvx2;
-    case ScanKernel::kAvx512:
+    case InstructionSet::kAvx512:
       return ScanAvx512;
-    case ScanKernel::kBaseline:
+    case InstructionSet::kBaseline:
       break;
   }
   return ScanBaseline;
@@ -351,40 +351,8 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 }  // namespace
 
-std::string_view ScanKernelName(ScanKernel kernel) {
-  switch (kernel) {
-    case ScanKernel::kBaseline:
-      return "baseline";
-    case ScanKernel::kAvx2:
-      return "avx2";
-    case ScanKernel::kAvx512:
-      return "avx512";
-  }
-  return "unknown";
-}
-
-bool IsSupported(ScanKernel kernel) {
-  __builtin_cpu_init();  // in case this runs before the constructors that initialise it
-  switch (kernel) {
-    case ScanKernel::kBaseline:
-      return true;
-    case ScanKernel::kAvx2:
-      return __builtin_cpu_supports("avx2");
-    case ScanKernel::kAvx512:
-      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
-  }
-  return false;
-}
-
-ScanKernel FastestScanKernel() {
-  for (ScanKernel kernel : {ScanKernel::kAvx512, ScanKernel::kAvx2}) {
-    if (IsSupported(kernel)) return kernel;
-  }
-  return ScanKernel::kBaseline;
-}
-
-HistogramIndex::HistogramIndex(ScanKernel kernel)
-    : kernel_(IsSupported(kernel) ? kernel : ScanKernel::kBaseline) {}
+HistogramIndex::HistogramIndex(InstructionSet kernel)
+    : kernel_(IsSupported(kernel) ? kernel : InstructionSet::kBaseline) {}
 
 std::size_t HistogramIndex::LowerBound(std::int64_t id) const {
   return static_cast<std::size_t>(std::lower_bound(ids_.begin(), ids_.end(), id) - ids_.begin());

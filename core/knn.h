@@ -22,6 +22,7 @@
 
 #include "absl/status/status.h"
 #include "core/histogram_distance.h"
+#include "core/instruction_set.h"
 #include "core/internal/cache_line_allocator.h"
 #include "core/symbol.h"
 
@@ -33,14 +34,6 @@ struct Neighbor {
   friend bool operator==(const Neighbor&, const Neighbor&) = default;
 };
 
-// The instruction set a scan runs on: 4, 8 or 16 clips per vector operation. Every kernel
-// returns the same results, bit for bit; only the speed differs.
-enum class ScanKernel { kBaseline, kAvx2, kAvx512 };
-
-std::string_view ScanKernelName(ScanKernel kernel);
-bool IsSupported(ScanKernel kernel);  // by this CPU and operating system
-ScanKernel FastestScanKernel();       // of those supported
-
 class HistogramIndex {
  public:
   // Histograms are stored in blocks of kBlockRows: bin-major within a block, so the distance
@@ -50,7 +43,7 @@ class HistogramIndex {
   static constexpr int kGroupRows = 4 * kBlockRows;
 
   // An unsupported `kernel` falls back to the baseline one.
-  explicit HistogramIndex(ScanKernel kernel = FastestScanKernel());
+  explicit HistogramIndex(InstructionSet kernel = FastestInstructionSet());
 
   // AlreadyExists if `id` is present; InvalidArgument if a bin is negative or not finite.
   // Ids are best added in ascending order (appended in O(1)); a smaller id shifts the rows
@@ -91,7 +84,7 @@ class HistogramIndex {
   double largest_row_sum_ = 0;     // of the bins of any row added (since the last compaction)
   std::vector<std::int64_t> ids_;  // ascending; removed rows keep their id until compacted
   std::size_t removed_ = 0;
-  ScanKernel kernel_;
+  InstructionSet kernel_;
 };
 
 }  // namespace motionq

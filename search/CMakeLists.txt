@@ -19,12 +19,12 @@ motionq_library(search
     absl::statusor
     absl::strings)
 # The summary kernel's square roots vectorise only without errno (its arguments are never
-# negative). The batched DTW must round exactly as core/dtw.cc does (built the same way): no FMA
-# contraction.
+# negative); it rounds alike on every instruction set (no FMA contraction). The batched DTW must
+# round exactly as core/dtw.cc does (built the same way): no FMA contraction.
 # Both kernels pass vectors between always-inlined helpers, which GCC notes (-Wpsabi) though no
 # such call remains.
 set_source_files_properties(internal/segment_summaries.cc PROPERTIES COMPILE_OPTIONS
-  "-fno-math-errno;-Wno-psabi")
+  "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
 # The segment search's costs must round as core/dtw.cc's (no FMA contraction); their loop
 # vectorises only without errno and under the dynamic cost model (it needs an alias check).
 set_source_files_properties(internal/subsequence_dtw.cc PROPERTIES COMPILE_OPTIONS

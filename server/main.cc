@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "core/knn.h"
+#include "core/instruction_set.h"
 #include "server/logging.h"
 #include "server/process_tuning.h"
 #include "server/server.h"
@@ -52,10 +52,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   motionq::server::ReleaseFreedMemory();
-  spdlog::info("database {}, codebook version {}, {} clips indexed ({} scan)",
+  spdlog::info("database {}, codebook version {}, {} clips indexed ({} kernels)",
                config->server.engine.db_path, (*server)->engine().codebook()->version,
                (*server)->engine().index().size(),
-               motionq::ScanKernelName(motionq::FastestScanKernel()));
+               motionq::InstructionSetName(motionq::FastestInstructionSet()));
 
   std::thread signal_thread([&signals, &server, grace = config->shutdown_grace] {
     int signal_number = 0;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/internal/semantic_cube.h"
+#include "search/internal/lane_vectors.h"
 
 namespace motionq::search::internal {
 namespace {
@@ -31,20 +32,6 @@ struct Batch {
   std::int32_t length[kLanes] = {};       // 0 for an unused lane
   std::vector<double> previous, current;  // [columns + 1][kLanes], column j at j + 1
 };
-
-// Eight lanes of doubles (GCC vector extension): one AVX-512 register, two AVX2 or four SSE2
-// ones. Comparisons give lane masks; `mask ? a : b` selects lane-wise.
-typedef double Doubles __attribute__((vector_size(8 * sizeof(double))));
-constexpr int kHalf = 8;
-static_assert(kLanes == 2 * kHalf);
-
-[[gnu::always_inline]] inline Doubles Load(const double* at) {
-  Doubles x;
-  std::memcpy(&x, at, sizeof x);
-  return x;
-}
-[[gnu::always_inline]] inline void Store(double* at, Doubles x) { std::memcpy(at, &x, sizeof x); }
-[[gnu::always_inline]] inline Doubles Min(Doubles a, Doubles b) { return b < a ? b : a; }
 
 // The local costs of row i's cells in column j for every lane, in single precision as
 // core/dtw.cc computes them (L1 norm for symbols, Euclidean for features), widened to double;
@@ -73,19 +60,18 @@ struct RowCosts {
   }
 };
 
-template <bool kL1>
+// One row's cells of every lane, in vector registers of kBytes.
+template <bool kL1, int kBytes>
 [[gnu::always_inline]] inline void RunBatch(Batch& batch, double* out) {
+  using Cells = Lanes<double, kLanes, kBytes>;
   const int n = batch.n;
   double* previous = batch.previous.data();
   double* current = batch.current.data();
-  const Doubles infinity = Doubles{} + kInfinity;
+  const Cells infinity = Cells::All(kInfinity);
   const auto cell = [](double* row, int j) {
     return row + static_cast<std::size_t>(j + 1) * kLanes;
   };
-  const auto mark_outside = [&](double* row, int j) {
-    Store(cell(row, j), infinity);
-    Store(cell(row, j) + kHalf, infinity);
-  };
+  const auto mark_outside = [&](double* row, int j) { infinity.Store(cell(row, j)); };
   bool alive[kLanes];
   int alive_count = 0;
   for (int l = 0; l < kLanes; ++l) alive_count += (alive[l] = batch.length[l] > 0);
@@ -129,14 +115,12 @@ template <bool kL1>
   windows_of_row(0);
   {
     const RowCosts<kL1> costs = costs_of_row(0);
-    Doubles sum[2] = {};
+    Cells sum = Cells::All(0);
     alignas(64) double cost[kLanes];
     for (int j = 0; j <= last; ++j) {
       costs.At(j, cost);
-      sum[0] += Load(cost);
-      sum[1] += Load(cost + kHalf);
-      Store(cell(previous, j), sum[0]);
-      Store(cell(previous, j) + kHalf, sum[1]);
+      sum = sum + Cells::Load(cost);
+      sum.Store(cell(previous, j));
     }
     abandon_lanes_above(cell(previous, 0));
   }
@@ -147,25 +131,19 @@ template <bool kL1>
     // those the row above did not compute are +infinity.
     mark_outside(current, first - 1);
     for (int j = computed_last + 1; j <= last; ++j) mark_outside(previous, j);
-    // Two halves of eight lanes, two independent chains.
-    Doubles left0 = infinity, left1 = infinity, row_min0 = infinity, row_min1 = infinity;
+    // Each vector of lanes is an independent chain.
+    Cells left = infinity, row_min = infinity;
     const RowCosts<kL1> costs = costs_of_row(i);
     alignas(64) double cost[kLanes];
     for (int j = first; j <= last; ++j) {
       costs.At(j, cost);
-      const double* up = cell(previous, j);
-      const double* diagonal = cell(previous, j - 1);
-      double* here = cell(current, j);
-      left0 = Min(Min(Load(up), Load(diagonal)), left0) + Load(cost);
-      left1 = Min(Min(Load(up + kHalf), Load(diagonal + kHalf)), left1) + Load(cost + kHalf);
-      Store(here, left0);
-      Store(here + kHalf, left1);
-      row_min0 = Min(row_min0, left0);
-      row_min1 = Min(row_min1, left1);
+      left = Min(Min(Cells::Load(cell(previous, j)), Cells::Load(cell(previous, j - 1))), left) +
+             Cells::Load(cost);
+      left.Store(cell(current, j));
+      row_min = Min(row_min, left);
     }
     alignas(64) double minimum[kLanes];
-    Store(minimum, row_min0);
-    Store(minimum + kHalf, row_min1);
+    row_min.Store(minimum);
     abandon_lanes_above(minimum);
     computed_last = last;
     std::swap(previous, current);
@@ -178,12 +156,31 @@ template <bool kL1>
   }
 }
 
-[[gnu::target_clones("avx512f", "avx2", "default")]] void RunEuclideanBatch(Batch& batch,
-                                                                            double* out) {
-  RunBatch<false>(batch, out);
+// The kernel compiled for each instruction set, with its register width.
+template <bool kL1>
+[[gnu::target("avx512f")]] void RunBatchAvx512(Batch& batch, double* out) {
+  RunBatch<kL1, RegisterBytes(InstructionSet::kAvx512)>(batch, out);
 }
-[[gnu::target_clones("avx512f", "avx2", "default")]] void RunL1Batch(Batch& batch, double* out) {
-  RunBatch<true>(batch, out);
+template <bool kL1>
+[[gnu::target("avx2")]] void RunBatchAvx2(Batch& batch, double* out) {
+  RunBatch<kL1, RegisterBytes(InstructionSet::kAvx2)>(batch, out);
+}
+template <bool kL1>
+void RunBatchBaseline(Batch& batch, double* out) {
+  RunBatch<kL1, RegisterBytes(InstructionSet::kBaseline)>(batch, out);
+}
+
+template <bool kL1>
+void RunBatchOn(InstructionSet instruction_set, Batch& batch, double* out) {
+  switch (IsSupported(instruction_set) ? instruction_set : InstructionSet::kBaseline) {
+    case InstructionSet::kAvx512:
+      return RunBatchAvx512<kL1>(batch, out);
+    case InstructionSet::kAvx2:
+      return RunBatchAvx2<kL1>(batch, out);
+    case InstructionSet::kBaseline:
+      break;
+  }
+  RunBatchBaseline<kL1>(batch, out);
 }
 
 template <typename Points, typename Point>
@@ -242,20 +239,21 @@ struct SymbolCoordinates {
 }  // namespace
 
 void BatchDtw(std::span<const FeaturePoint> query,
-              std::span<const BatchCandidate<FeaturePoint>> candidates, double* out) {
+              std::span<const BatchCandidate<FeaturePoint>> candidates, double* out,
+              InstructionSet instruction_set) {
   thread_local Batch batch;
   Prepare<FeatureCoordinates>(query, candidates, batch);
   double lanes[kLanes];
-  RunEuclideanBatch(batch, lanes);
+  RunBatchOn<false>(instruction_set, batch, lanes);
   std::copy(lanes, lanes + candidates.size(), out);
 }
 
 void BatchDtw(std::span<const Symbol> query, std::span<const BatchCandidate<Symbol>> candidates,
-              double* out) {
+              double* out, InstructionSet instruction_set) {
   thread_local Batch batch;
   Prepare<SymbolCoordinates>(query, candidates, batch);
   double lanes[kLanes];
-  RunL1Batch(batch, lanes);
+  RunBatchOn<true>(instruction_set, batch, lanes);
   std::copy(lanes, lanes + candidates.size(), out);
 }
 

@@ -7,13 +7,15 @@
 // Candidates of similar lengths share most of the columns a row visits; a batch of very
 // different lengths still returns exact results, only with more masked work.
 //
-// Pure function; per-thread scratch inside.
+// Pure function; per-thread scratch inside. Every instruction set gives the same bits; one the CPU
+// lacks falls back to the baseline.
 #ifndef MOTIONQ_SEARCH_INTERNAL_BATCH_DTW_H_
 #define MOTIONQ_SEARCH_INTERNAL_BATCH_DTW_H_
 
 #include <span>
 
 #include "core/dtw.h"
+#include "core/instruction_set.h"
 #include "core/symbol.h"
 
 namespace motionq::search::internal {
@@ -31,9 +33,10 @@ struct BatchCandidate {
 // out[c] = DtwDistance(query, candidates[c].points, band) (normalised), or +infinity when it
 // exceeds candidates[c].abandon_above / (n + m). At most kBatchLanes candidates.
 void BatchDtw(std::span<const FeaturePoint> query,
-              std::span<const BatchCandidate<FeaturePoint>> candidates, double* out);
+              std::span<const BatchCandidate<FeaturePoint>> candidates, double* out,
+              InstructionSet instruction_set = FastestInstructionSet());
 void BatchDtw(std::span<const Symbol> query, std::span<const BatchCandidate<Symbol>> candidates,
-              double* out);
+              double* out, InstructionSet instruction_set = FastestInstructionSet());
 
 }  // namespace motionq::search::internal
 

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "core/internal/semantic_cube.h"
+#include "search/internal/lane_vectors.h"
 #include "search/internal/range_boxes.h"
 
 namespace motionq::search::internal {
@@ -83,25 +84,6 @@ int SliceTerms(const int* slice_rows, int n, int min_length, double band_fractio
   return count;
 }
 
-// Lane-wise minimum and maximum of two rows of a block, as whole vectors (inlined into the
-// clones of their caller, so each clone uses its own vector width).
-using LaneVector = float __attribute__((vector_size(kLanes * sizeof(float))));
-[[gnu::always_inline]] inline LaneVector LoadLanes(const float* row) {
-  LaneVector v;
-  std::memcpy(&v, row, sizeof v);
-  return v;
-}
-[[gnu::always_inline]] inline void LaneMin(const float* a, const float* b, float* out) {
-  const LaneVector x = LoadLanes(a), y = LoadLanes(b);
-  const LaneVector m = y < x ? y : x;
-  std::memcpy(out, &m, sizeof m);
-}
-[[gnu::always_inline]] inline void LaneMax(const float* a, const float* b, float* out) {
-  const LaneVector x = LoadLanes(a), y = LoadLanes(b);
-  const LaneVector m = x < y ? y : x;
-  std::memcpy(out, &m, sizeof m);
-}
-
 // Boxes of a block at the sparse-table levels above 0: table[k][s] unites segments
 // s..s+2^k-1.
 struct BlockTable {
@@ -122,22 +104,30 @@ struct QueryTerms {
   float length = 0;
 };
 
-[[gnu::target_clones("avx512f", "avx2", "default")]] void BlockFeatureBounds(
-    const float (*lo)[3][kLanes], const float (*hi)[3][kLanes], const float (*count)[kLanes],
-    const float* length, const QueryTerms& query, BlockTable& table, float* out) {
+// The bounds of one block's lanes, in vector registers of kBytes.
+template <int kBytes>
+[[gnu::always_inline]] inline void BlockFeatureBounds(const float (*lo)[3][kLanes],
+                                                      const float (*hi)[3][kLanes],
+                                                      const float (*count)[kLanes],
+                                                      const float* length, const QueryTerms& query,
+                                                      BlockTable& table, float* out) {
+  using Floats = Lanes<float, kLanes, kBytes>;
+  const Floats zero = Floats::All(0), gap_cap = Floats::All(kGapCap);
+  // The distance of a box's lanes from the query's box [qlo, qhi], squared and summed over d.
+  alignas(64) float squared[kLanes];
   // Columns: each segment's box against the query's envelope within its reach.
   float columns[kLanes] = {};
   for (int s = 0; s < kSegments; ++s) {
-    float squared[kLanes] = {};
+    Floats sum = zero;
     for (int d = 0; d < 3; ++d) {
-      const float qlo = query.envelope_lo[s][d], qhi = query.envelope_hi[s][d];
-      for (int l = 0; l < kLanes; ++l) {
-        // An empty segment (count 0) has an empty box; its gap is huge, kept finite.
-        const float gap =
-            std::min(std::max(0.0f, std::max(qlo - hi[s][d][l], lo[s][d][l] - qhi)), kGapCap);
-        squared[l] += gap * gap;
-      }
+      const Floats qlo = Floats::All(query.envelope_lo[s][d]);
+      const Floats qhi = Floats::All(query.envelope_hi[s][d]);
+      // An empty segment (count 0) has an empty box; its gap is huge, kept finite.
+      const Floats gap =
+          Min(Max(zero, Max(qlo - Floats::Load(hi[s][d]), Floats::Load(lo[s][d]) - qhi)), gap_cap);
+      sum = sum + gap * gap;
     }
+    sum.Store(squared);
     for (int l = 0; l < kLanes; ++l) columns[l] += count[s][l] * std::sqrt(squared[l]);
   }
   const SliceTerm* terms = query.terms;
@@ -156,8 +146,10 @@ struct QueryTerms {
     const int half = 1 << (k - 1);
     for (int s = 0; s + (1 << k) <= kSegments; ++s) {
       for (int d = 0; d < 3; ++d) {
-        LaneMin(lo_at(k - 1, s, d), lo_at(k - 1, s + half, d), table.lo[k][s][d]);
-        LaneMax(hi_at(k - 1, s, d), hi_at(k - 1, s + half, d), table.hi[k][s][d]);
+        Min(Floats::Load(lo_at(k - 1, s, d)), Floats::Load(lo_at(k - 1, s + half, d)))
+            .Store(table.lo[k][s][d]);
+        Max(Floats::Load(hi_at(k - 1, s, d)), Floats::Load(hi_at(k - 1, s + half, d)))
+            .Store(table.hi[k][s][d]);
       }
     }
   }
@@ -165,25 +157,58 @@ struct QueryTerms {
   for (int t = 0; t < term_count; ++t) {
     const SliceTerm& term = terms[t];
     const int r = slice_of_term[t];
-    float squared[kLanes] = {};
+    Floats sum = zero;
     for (int d = 0; d < 3; ++d) {
-      const float* lo_a = lo_at(term.level, term.first, d);
-      const float* lo_b = lo_at(term.level, term.second, d);
-      const float* hi_a = hi_at(term.level, term.first, d);
-      const float* hi_b = hi_at(term.level, term.second, d);
-      const float qlo = slice_lo[r][d], qhi = slice_hi[r][d];
-      for (int l = 0; l < kLanes; ++l) {
-        const float union_lo = std::min(lo_a[l], lo_b[l]);
-        const float union_hi = std::max(hi_a[l], hi_b[l]);
-        const float gap = std::max(0.0f, std::max(qlo - union_hi, union_lo - qhi));
-        squared[l] += gap * gap;
-      }
+      const Floats union_lo = Min(Floats::Load(lo_at(term.level, term.first, d)),
+                                  Floats::Load(lo_at(term.level, term.second, d)));
+      const Floats union_hi = Max(Floats::Load(hi_at(term.level, term.first, d)),
+                                  Floats::Load(hi_at(term.level, term.second, d)));
+      const Floats qlo = Floats::All(slice_lo[r][d]), qhi = Floats::All(slice_hi[r][d]);
+      const Floats gap = Max(zero, Max(qlo - union_hi, union_lo - qhi));
+      sum = sum + gap * gap;
     }
+    sum.Store(squared);
     for (int l = 0; l < kLanes; ++l) total[l] += term.rows * std::sqrt(squared[l]);
   }
   for (int l = 0; l < kLanes; ++l) {
     out[l] = std::max(total[l], columns[l]) / (query.length + length[l]);
   }
+}
+
+// The kernel compiled for each instruction set, with its register width.
+using BlockFeatureBoundsKernel = void (*)(const float (*)[3][kLanes], const float (*)[3][kLanes],
+                                          const float (*)[kLanes], const float*, const QueryTerms&,
+                                          BlockTable&, float*);
+[[gnu::target("avx512f")]] void BlockFeatureBoundsAvx512(
+    const float (*lo)[3][kLanes], const float (*hi)[3][kLanes], const float (*count)[kLanes],
+    const float* length, const QueryTerms& query, BlockTable& table, float* out) {
+  BlockFeatureBounds<RegisterBytes(InstructionSet::kAvx512)>(lo, hi, count, length, query, table,
+                                                             out);
+}
+[[gnu::target("avx2")]] void BlockFeatureBoundsAvx2(const float (*lo)[3][kLanes],
+                                                    const float (*hi)[3][kLanes],
+                                                    const float (*count)[kLanes],
+                                                    const float* length, const QueryTerms& query,
+                                                    BlockTable& table, float* out) {
+  BlockFeatureBounds<RegisterBytes(InstructionSet::kAvx2)>(lo, hi, count, length, query, table,
+                                                           out);
+}
+void BlockFeatureBoundsBaseline(const float (*lo)[3][kLanes], const float (*hi)[3][kLanes],
+                                const float (*count)[kLanes], const float* length,
+                                const QueryTerms& query, BlockTable& table, float* out) {
+  BlockFeatureBounds<RegisterBytes(InstructionSet::kBaseline)>(lo, hi, count, length, query, table,
+                                                               out);
+}
+BlockFeatureBoundsKernel BlockFeatureBoundsOn(InstructionSet instruction_set) {
+  switch (IsSupported(instruction_set) ? instruction_set : InstructionSet::kBaseline) {
+    case InstructionSet::kAvx512:
+      return BlockFeatureBoundsAvx512;
+    case InstructionSet::kAvx2:
+      return BlockFeatureBoundsAvx2;
+    case InstructionSet::kBaseline:
+      break;
+  }
+  return BlockFeatureBoundsBaseline;
 }
 
 }  // namespace
@@ -344,8 +369,8 @@ void SegmentSummaries::BoundEveryBlock(std::vector<ScreenedClip>& out, WorkerPoo
 }
 
 void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,
-                                     std::vector<ScreenedClip>& out, WorkerPool& pool,
-                                     int threads) const {
+                                     std::vector<ScreenedClip>& out, WorkerPool& pool, int threads,
+                                     InstructionSet instruction_set) const {
   const int n = static_cast<int>(query.size());
   if (n == 0) return;
   int slice_rows[kSlices] = {};
@@ -400,10 +425,11 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
   std::vector<std::unique_ptr<BlockTable>> tables(std::max(1, threads));
   // Scratch: every level a pass reads is written first.
   for (auto& table : tables) table = std::make_unique_for_overwrite<BlockTable>();
+  const BlockFeatureBoundsKernel block_bounds = BlockFeatureBoundsOn(instruction_set);
   BoundEveryBlock(out, pool, threads, [&](int part, int g, std::size_t b, float* bounds) {
     const Block& block = groups_[g].blocks[b];
-    BlockFeatureBounds(block.lo, block.hi, block.count, block.length, (*group_terms)[g],
-                       *tables[part], bounds);
+    block_bounds(block.lo, block.hi, block.count, block.length, (*group_terms)[g], *tables[part],
+                 bounds);
   });
 }
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "core/dtw.h"
+#include "core/instruction_set.h"
 #include "core/internal/cache_line_allocator.h"
 #include "core/symbol.h"
 #include "search/indexed_clip.h"
@@ -59,9 +60,11 @@ class SegmentSummaries {
   std::size_t size() const { return where_.size(); }
 
   // (bound, id, entry) of every stored clip, appended to `out` in no particular order, on up
-  // to `threads` threads of `pool` (the caller's included).
+  // to `threads` threads of `pool` (the caller's included). The feature bounds are the same on
+  // every instruction set; one the CPU lacks falls back to the baseline.
   void FeatureBounds(std::span<const FeaturePoint> query, double band_fraction,
-                     std::vector<ScreenedClip>& out, WorkerPool& pool, int threads) const;
+                     std::vector<ScreenedClip>& out, WorkerPool& pool, int threads,
+                     InstructionSet instruction_set = FastestInstructionSet()) const;
   void SymbolBounds(std::span<const Symbol> query, double band_fraction,
                     std::vector<ScreenedClip>& out, WorkerPool& pool, int threads) const;
 

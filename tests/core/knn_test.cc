@@ -42,15 +42,7 @@ std::vector<Neighbor> BruteForce(const std::vector<std::pair<std::int64_t, Histo
 }
 
 // Every test runs on each scan kernel this CPU supports.
-class KnnTest : public testing::TestWithParam<ScanKernel> {};
-
-std::vector<ScanKernel> SupportedKernels() {
-  std::vector<ScanKernel> kernels;
-  for (ScanKernel kernel : {ScanKernel::kBaseline, ScanKernel::kAvx2, ScanKernel::kAvx512}) {
-    if (IsSupported(kernel)) kernels.push_back(kernel);
-  }
-  return kernels;
-}
+class KnnTest : public testing::TestWithParam<InstructionSet> {};
 
 TEST_P(KnnTest, ManyEqualHistogramsAreRankedBySmallerIdWhateverTheOrderOfStorage) {
   std::mt19937_64 rng(23);
@@ -249,7 +241,7 @@ TEST_P(KnnTest, PruningChangesNoResult) {
 TEST(KnnKernelsTest, EveryKernelReturnsTheSameBits) {
   std::mt19937_64 rng(31);
   std::vector<HistogramIndex> indexes;
-  for (ScanKernel kernel : SupportedKernels()) indexes.emplace_back(kernel);
+  for (InstructionSet kernel : SupportedInstructionSets()) indexes.emplace_back(kernel);
   ASSERT_FALSE(indexes.empty());
   // 1,003 rows: the last block is partly padding, for every width.
   for (std::int64_t id = 1; id <= 1003; ++id) {
@@ -272,9 +264,10 @@ TEST(KnnKernelsTest, EveryKernelReturnsTheSameBits) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(SupportedKernels, KnnTest, testing::ValuesIn(SupportedKernels()),
-                         [](const testing::TestParamInfo<ScanKernel>& info) {
-                           return std::string(ScanKernelName(info.param));
+INSTANTIATE_TEST_SUITE_P(SupportedInstructionSets, KnnTest,
+                         testing::ValuesIn(SupportedInstructionSets()),
+                         [](const testing::TestParamInfo<InstructionSet>& info) {
+                           return std::string(InstructionSetName(info.param));
                          });
 
 }  // namespace

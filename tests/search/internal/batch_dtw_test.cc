@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "tests/search/random_sequences.h"
@@ -14,7 +15,8 @@ namespace {
 // Every lane returns DtwDistance's bits, or +infinity exactly when the distance exceeds its
 // threshold, whatever the other lanes hold.
 template <typename Point, typename Make>
-void ExpectBatchesEqualDtw(std::mt19937_64& random, const Make& make) {
+void ExpectBatchesEqualDtw(std::mt19937_64& random, const Make& make,
+                           InstructionSet instruction_set) {
   for (int trial = 0; trial < 150; ++trial) {
     const int n = RandomLength(random);
     const std::vector<Point> query = make(random, n);
@@ -39,7 +41,7 @@ void ExpectBatchesEqualDtw(std::mt19937_64& random, const Make& make) {
     }
     std::vector<double> got(count);
     BatchDtw(std::span<const Point>(query), std::span<const BatchCandidate<Point>>(batch),
-             got.data());
+             got.data(), instruction_set);
     for (int c = 0; c < count; ++c) {
       const double cells = double(n) + double(points[c].size());
       if (expected[c] * cells > batch[c].abandon_above && expected[c] > 0) {
@@ -51,15 +53,24 @@ void ExpectBatchesEqualDtw(std::mt19937_64& random, const Make& make) {
   }
 }
 
-TEST(BatchDtwTest, FeatureLanesEqualDtwDistance) {
+// Every test runs on each instruction set this CPU supports.
+class BatchDtwTest : public testing::TestWithParam<InstructionSet> {};
+
+TEST_P(BatchDtwTest, FeatureLanesEqualDtwDistance) {
   std::mt19937_64 random(31);
-  ExpectBatchesEqualDtw<FeaturePoint>(random, RandomWalk);
+  ExpectBatchesEqualDtw<FeaturePoint>(random, RandomWalk, GetParam());
 }
 
-TEST(BatchDtwTest, SymbolLanesEqualDtwDistance) {
+TEST_P(BatchDtwTest, SymbolLanesEqualDtwDistance) {
   std::mt19937_64 random(32);
-  ExpectBatchesEqualDtw<Symbol>(random, RandomRuns);
+  ExpectBatchesEqualDtw<Symbol>(random, RandomRuns, GetParam());
 }
+
+INSTANTIATE_TEST_SUITE_P(SupportedInstructionSets, BatchDtwTest,
+                         testing::ValuesIn(SupportedInstructionSets()),
+                         [](const testing::TestParamInfo<InstructionSet>& info) {
+                           return std::string(InstructionSetName(info.param));
+                         });
 
 }  // namespace
 }  // namespace motionq::search::internal

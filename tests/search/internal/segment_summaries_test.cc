@@ -128,5 +128,29 @@ TEST(SegmentSummariesTest, ThreadsGiveTheSerialBounds) {
   same(serial, parallel);
 }
 
+// The kernel of each instruction set this CPU supports gives the baseline's bounds, bit for bit.
+TEST(SegmentSummariesTest, EveryInstructionSetGivesTheSameBounds) {
+  std::mt19937_64 random(16);
+  SegmentSummaries summaries;
+  const std::vector<IndexedClipInfo> clips = AddRandomClips(random, 500, summaries);
+  WorkerPool serial(0);
+  for (int trial = 0; trial < 4; ++trial) {
+    const auto query = RandomWalk(random, RandomLength(random));
+    const double band = kBands[(2 * trial + 3) % std::size(kBands)];
+    std::vector<ScreenedClip> baseline;
+    summaries.FeatureBounds(query, band, baseline, serial, 1, InstructionSet::kBaseline);
+    for (InstructionSet instruction_set : SupportedInstructionSets()) {
+      std::vector<ScreenedClip> bounds;
+      summaries.FeatureBounds(query, band, bounds, serial, 1, instruction_set);
+      ASSERT_EQ(bounds.size(), baseline.size());
+      for (std::size_t i = 0; i < bounds.size(); ++i) {
+        ASSERT_EQ(bounds[i].id, baseline[i].id);
+        ASSERT_EQ(bounds[i].bound, baseline[i].bound)
+            << InstructionSetName(instruction_set) << " clip " << bounds[i].id;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace motionq::search::internal

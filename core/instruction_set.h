@@ -1,0 +1,24 @@
+// The vector instruction sets the kernels are compiled for, each chosen at run time by what the
+// CPU supports. Every kernel returns the same results on each of them, bit for bit; only the
+// speed differs.
+//
+// Thread-safe, no state.
+#ifndef MOTIONQ_CORE_INSTRUCTION_SET_H_
+#define MOTIONQ_CORE_INSTRUCTION_SET_H_
+
+#include <string_view>
+#include <vector>
+
+namespace motionq {
+
+// 16, 32 or 64 bytes per vector register.
+enum class InstructionSet { kBaseline, kAvx2, kAvx512 };
+
+std::string_view InstructionSetName(InstructionSet instruction_set);
+bool IsSupported(InstructionSet instruction_set);        // by this CPU and operating system
+InstructionSet FastestInstructionSet();                  // of those supported
+std::vector<InstructionSet> SupportedInstructionSets();  // baseline first
+
+}  // namespace motionq
+
+#endif  // MOTIONQ_CORE_INSTRUCTION_SET_H_
