@@ -19,6 +19,21 @@ bool IsSupported(InstructionSet instruction_set);        // by this CPU and oper
 InstructionSet FastestInstructionSet();                  // of those supported
 std::vector<InstructionSet> SupportedInstructionSets();  // baseline first
 
+// Of one kernel's builds, the one for `instruction_set`, or the baseline one where the CPU lacks
+// that set.
+template <typename Kernel>
+Kernel KernelFor(InstructionSet instruction_set, Kernel baseline, Kernel avx2, Kernel avx512) {
+  switch (IsSupported(instruction_set) ? instruction_set : InstructionSet::kBaseline) {
+    case InstructionSet::kAvx512:
+      return avx512;
+    case InstructionSet::kAvx2:
+      return avx2;
+    case InstructionSet::kBaseline:
+      break;
+  }
+  return baseline;
+}
+
 }  // namespace motionq
 
 #endif  // MOTIONQ_CORE_INSTRUCTION_SET_H_

@@ -335,18 +335,6 @@ void ScanBaseline(HistogramMetric metric, const Store& store, const QueryBins& q
 using ScanFunction = void (*)(HistogramMetric, const Store&, const QueryBins&,
                               const internal::PruneLimit&, NearestSelector&);
 
-ScanFunction ScanFor(InstructionSet kernel) {
-  switch (kernel) {
-    case InstructionSet::kAvx2:
-      return ScanAvx2;
-    case InstructionSet::kAvx512:
-      return ScanAvx512;
-    case InstructionSet::kBaseline:
-      break;
-  }
-  return ScanBaseline;
-}
-
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 }  // namespace
@@ -456,8 +444,9 @@ std::vector<Neighbor> HistogramIndex::Search(const Histogram& query, int k, Hist
   if (k <= 0 || size() == 0) return {};
   NearestSelector selector(k, exclude, admit);
   const QueryBins prepared = PrepareQuery(query, metric);
-  ScanFor(kernel_)(metric, {blocks_.data(), codes_.data(), ids_.data(), ids_.size()}, prepared,
-                   internal::PruneLimit(metric, prepared.natural, largest_row_sum_), selector);
+  KernelFor<ScanFunction>(kernel_, ScanBaseline, ScanAvx2, ScanAvx512)(
+      metric, {blocks_.data(), codes_.data(), ids_.data(), ids_.size()}, prepared,
+      internal::PruneLimit(metric, prepared.natural, largest_row_sum_), selector);
   return selector.Take(metric);
 }
 

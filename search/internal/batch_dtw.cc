@@ -172,15 +172,9 @@ void RunBatchBaseline(Batch& batch, double* out) {
 
 template <bool kL1>
 void RunBatchOn(InstructionSet instruction_set, Batch& batch, double* out) {
-  switch (IsSupported(instruction_set) ? instruction_set : InstructionSet::kBaseline) {
-    case InstructionSet::kAvx512:
-      return RunBatchAvx512<kL1>(batch, out);
-    case InstructionSet::kAvx2:
-      return RunBatchAvx2<kL1>(batch, out);
-    case InstructionSet::kBaseline:
-      break;
-  }
-  RunBatchBaseline<kL1>(batch, out);
+  using Kernel = void (*)(Batch&, double*);
+  KernelFor<Kernel>(instruction_set, RunBatchBaseline<kL1>, RunBatchAvx2<kL1>, RunBatchAvx512<kL1>)(
+      batch, out);
 }
 
 template <typename Points, typename Point>

@@ -199,17 +199,6 @@ void BlockFeatureBoundsBaseline(const float (*lo)[3][kLanes], const float (*hi)[
   BlockFeatureBounds<RegisterBytes(InstructionSet::kBaseline)>(lo, hi, count, length, query, table,
                                                                out);
 }
-BlockFeatureBoundsKernel BlockFeatureBoundsOn(InstructionSet instruction_set) {
-  switch (IsSupported(instruction_set) ? instruction_set : InstructionSet::kBaseline) {
-    case InstructionSet::kAvx512:
-      return BlockFeatureBoundsAvx512;
-    case InstructionSet::kAvx2:
-      return BlockFeatureBoundsAvx2;
-    case InstructionSet::kBaseline:
-      break;
-  }
-  return BlockFeatureBoundsBaseline;
-}
 
 }  // namespace
 
@@ -425,7 +414,9 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
   std::vector<std::unique_ptr<BlockTable>> tables(std::max(1, threads));
   // Scratch: every level a pass reads is written first.
   for (auto& table : tables) table = std::make_unique_for_overwrite<BlockTable>();
-  const BlockFeatureBoundsKernel block_bounds = BlockFeatureBoundsOn(instruction_set);
+  const BlockFeatureBoundsKernel block_bounds =
+      KernelFor(instruction_set, BlockFeatureBoundsBaseline, BlockFeatureBoundsAvx2,
+                BlockFeatureBoundsAvx512);
   BoundEveryBlock(out, pool, threads, [&](int part, int g, std::size_t b, float* bounds) {
     const Block& block = groups_[g].blocks[b];
     block_bounds(block.lo, block.hi, block.count, block.length, (*group_terms)[g], *tables[part],
