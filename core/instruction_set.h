@@ -11,8 +11,20 @@
 
 namespace motionq {
 
-// 16, 32 or 64 bytes per vector register.
 enum class InstructionSet { kBaseline, kAvx2, kAvx512 };
+
+// Bytes of one vector register: 16, 32 or 64.
+constexpr int RegisterBytes(InstructionSet instruction_set) {
+  switch (instruction_set) {
+    case InstructionSet::kAvx512:
+      return 64;
+    case InstructionSet::kAvx2:
+      return 32;
+    case InstructionSet::kBaseline:
+      break;
+  }
+  return 16;
+}
 
 std::string_view InstructionSetName(InstructionSet instruction_set);
 bool IsSupported(InstructionSet instruction_set);        // by this CPU and operating system

@@ -3,8 +3,9 @@
 // GCC lowers an operation on a vector extension type wider than the target's registers lane by
 // lane when it is a select or a comparison (16 doubles on AVX2: scalar code through the stack),
 // so a kernel is written once over Lanes<T, kLanes, kBytes> and instantiated with each
-// instruction set's register width (kRegisterBytes) inside a function compiled for that set.
+// instruction set's register width (RegisterBytes) inside a function compiled for that set.
 // Every operation rounds as the scalar one would; Min and Max select as std::min and std::max.
+// A value type without state.
 #ifndef MOTIONQ_SEARCH_INTERNAL_LANE_VECTORS_H_
 #define MOTIONQ_SEARCH_INTERNAL_LANE_VECTORS_H_
 
@@ -13,19 +14,6 @@
 #include "core/instruction_set.h"
 
 namespace motionq::search::internal {
-
-// Bytes of a vector register.
-constexpr int RegisterBytes(InstructionSet instruction_set) {
-  switch (instruction_set) {
-    case InstructionSet::kAvx512:
-      return 64;
-    case InstructionSet::kAvx2:
-      return 32;
-    case InstructionSet::kBaseline:
-      break;
-  }
-  return 16;
-}
 
 template <typename T, int kLanes, int kBytes>
 struct Lanes {
