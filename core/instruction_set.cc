@@ -28,10 +28,14 @@ bool IsSupported(InstructionSet instruction_set) {
 }
 
 InstructionSet FastestInstructionSet() {
-  for (InstructionSet candidate : {InstructionSet::kAvx512, InstructionSet::kAvx2}) {
-    if (IsSupported(candidate)) return candidate;
-  }
-  return InstructionSet::kBaseline;
+  // Asked for on every batch of the DTW kernel (a default argument): found once.
+  static const InstructionSet fastest = [] {
+    for (InstructionSet candidate : {InstructionSet::kAvx512, InstructionSet::kAvx2}) {
+      if (IsSupported(candidate)) return candidate;
+    }
+    return InstructionSet::kBaseline;
+  }();
+  return fastest;
 }
 
 std::vector<InstructionSet> SupportedInstructionSets() {
