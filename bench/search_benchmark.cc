@@ -153,10 +153,12 @@ void RunSize(int size, const Flags& flags, const std::vector<FeatureMatrix>& sou
       Percentile(latency, 0.99), Percentile(latency, 1.0), queries.size(), Percentile(cpu, 0.5),
       Percentile(cpu, 0.99));
   std::printf(
-      "  of every clip screened: %.2f%% dropped by segment summaries, %.3f%% by abandoned DTW, "
-      "%.3f%% DTW in full (%.1f per query)\n",
-      100 * stats.pruned_by_summary / screened, 100 * stats.abandoned / screened,
-      100 * stats.computed / screened, static_cast<double>(stats.computed) / queries.size());
+      "  of every clip screened: %.2f%% dropped by segment summaries, %.3f%% by the "
+      "single-precision DTW screen, %.3f%% by abandoned exact DTW, %.3f%% DTW in full (%.1f per "
+      "query)\n",
+      100 * stats.pruned_by_summary / screened, 100 * stats.dropped_by_screen / screened,
+      100 * stats.abandoned / screened, 100 * stats.computed / screened,
+      static_cast<double>(stats.computed) / queries.size());
 
   // Brute force: every clip's DTW, the same answers expected.
   std::vector<double> brute_latency, brute_cpu;

@@ -71,7 +71,8 @@ struct SearchStats {
   std::int64_t screened = 0;           // clips bounded by their segment summaries
   std::int64_t pruned_by_summary = 0;  // dropped on that bound alone
   std::int64_t skipped = 0;            // excluded or filtered out
-  std::int64_t abandoned = 0;          // DTW started and abandoned
+  std::int64_t dropped_by_screen = 0;  // by the single-precision DTW screen
+  std::int64_t abandoned = 0;          // exact DTW started and abandoned
   std::int64_t computed = 0;           // DTW computed in full
 };
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "core/internal/semantic_cube.h"
@@ -29,66 +30,132 @@ struct Batch {
   const void* lane_points[kLanes] = {};         // each lane's candidate points
   const BandWindows* windows[kLanes] = {};      // null for an unused lane
   double abandon[kLanes] = {};
-  std::int32_t length[kLanes] = {};       // 0 for an unused lane
-  std::vector<double> previous, current;  // [columns + 1][kLanes], column j at j + 1
+  std::int32_t length[kLanes] = {};                    // 0 for an unused lane
+  std::vector<double> previous, current;               // [columns + 1][kLanes], column j at j + 1
+  std::vector<float> screen_previous, screen_current;  // the same, for the screen
 };
 
-// The local costs of row i's cells in column j for every lane, in single precision as
-// core/dtw.cc computes them (L1 norm for symbols, Euclidean for features), widened to double;
+// Every cost the screen adds is at most this much above the exact one (rsqrtps' relative error,
+// 1.5 * 2^-12, and the roundings around it).
+constexpr double kScreenCostSlack = 0x1p-10;
+
+// What a lane's screen sum may exceed its exact sum by: the costs' slack, and a rounding of
+// 2^-24 in each of the n + m additions of a path (with room to spare); a screen that only drops
+// lanes above abandon_above times this never drops one the exact sums would keep.
+double ScreenSlack(int n, int m) {
+  return (1 + kScreenCostSlack) * (1 + 4 * (double(n) + double(m) + 1) * 0x1p-24);
+}
+
+// The local costs of row i's cells in column j for every lane. Exact (T = double): in single
+// precision as core/dtw.cc computes them (L1 norm for symbols, Euclidean for features), widened
+// to double. Screen (T = float): the L1 norm as it is, the Euclidean norm x / sqrt(x) from the
+// reciprocal square root estimate, at most kScreenCostSlack above the exact cost (and 0 at 0).
 // +infinity outside a lane's window, so that such cells are +infinity without a select in the
 // recurrence (infinity plus anything here is infinity). Always inlined, so that it is compiled
 // for the instruction set of the kernel that calls it.
-template <bool kL1>
+template <bool kL1, typename T, int kBytes>
 struct RowCosts {
+  using Cells = Lanes<T, kLanes, kBytes>;
+  using Indices = Lanes<std::int32_t, kLanes, kBytes>;
   float q0, q1, q2;  // the query's row
   const float* points;
   const std::int32_t *lo, *hi;
 
-  [[gnu::always_inline]] inline void At(int j, double* cost) const {
+  template <bool kMasked>
+  [[gnu::always_inline]] inline Cells At(int j) const {
     const float* x = points + static_cast<std::size_t>(j) * 3 * kLanes;
-    float single[kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-      const float d0 = q0 - x[l], d1 = q1 - x[kLanes + l], d2 = q2 - x[2 * kLanes + l];
-      single[l] =
-          kL1 ? std::abs(d0) + std::abs(d1) + std::abs(d2) : std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    if constexpr (std::is_same_v<T, float>) {
+      const Cells d0 = Cells::All(q0) - Cells::Load(x);
+      const Cells d1 = Cells::All(q1) - Cells::Load(x + kLanes);
+      const Cells d2 = Cells::All(q2) - Cells::Load(x + 2 * kLanes);
+      Cells cost;
+      if constexpr (kL1) {
+        const Cells zero = Cells::All(0);
+        cost = Max(d0, zero - d0) + Max(d1, zero - d1) + Max(d2, zero - d2);
+      } else {
+        const Cells squared = d0 * d0 + d1 * d1 + d2 * d2;
+        // Below 1e-30, x / sqrt(1e-30) < sqrt(x); at 0 the cost is 0.
+        cost = squared * RsqrtEstimate(Max(squared, Cells::All(1e-30f)));
+      }
+      if constexpr (!kMasked) return cost;
+      const Indices column = Indices::All(j);
+      const Indices outside = (column - Indices::Load(lo)) | (Indices::Load(hi) - column);
+      return WhereNegative(outside, Cells::All(std::numeric_limits<float>::infinity()), cost);
+    } else {
+      alignas(64) float single[kLanes];
+      for (int l = 0; l < kLanes; ++l) {
+        const float d0 = q0 - x[l], d1 = q1 - x[kLanes + l], d2 = q2 - x[2 * kLanes + l];
+        single[l] = kL1 ? std::abs(d0) + std::abs(d1) + std::abs(d2)
+                        : std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+      }
+      for (int l = 0; l < kLanes && kMasked; ++l) {
+        const std::int32_t outside = (j - lo[l]) | (hi[l] - j);  // negative outside [lo, hi]
+        single[l] = outside < 0 ? std::numeric_limits<float>::infinity() : single[l];
+      }
+      alignas(64) double cost[kLanes];
+      for (int l = 0; l < kLanes; ++l) cost[l] = single[l];
+      return Cells::Load(cost);
     }
-    for (int l = 0; l < kLanes; ++l) {
-      const std::int32_t outside = (j - lo[l]) | (hi[l] - j);  // negative outside [lo, hi]
-      single[l] = outside < 0 ? std::numeric_limits<float>::infinity() : single[l];
-    }
-    for (int l = 0; l < kLanes; ++l) cost[l] = single[l];
   }
 };
 
-// One row's cells of every lane, in vector registers of kBytes.
-template <bool kL1, int kBytes>
+// Cell j of a row: the cheapest of the cells above, diagonally above and left, plus its cost.
+template <typename Cells>
+[[gnu::always_inline]] inline void Step(const Cells& cost, const typename Cells::Scalar* above,
+                                        typename Cells::Scalar* at, Cells& left, Cells& row_min) {
+  left = Min(Min(Cells::Load(above), Cells::Load(above - kLanes)), left) + cost;
+  left.Store(at);
+  row_min = Min(row_min, left);
+}
+
+// One row's cells of every lane, in vector registers of kBytes: exact sums in double (T =
+// double), or the screen's in float (T = float), which returns +infinity only for lanes whose
+// exact distance exceeds their limit and a finite value of no meaning for the others.
+template <bool kL1, int kBytes, typename T>
 [[gnu::always_inline]] inline void RunBatch(Batch& batch, double* out) {
-  using Cells = Lanes<double, kLanes, kBytes>;
+  using Cells = Lanes<T, kLanes, kBytes>;
+  constexpr bool kScreen = std::is_same_v<T, float>;
   const int n = batch.n;
-  double* previous = batch.previous.data();
-  double* current = batch.current.data();
-  const Cells infinity = Cells::All(kInfinity);
-  const auto cell = [](double* row, int j) {
-    return row + static_cast<std::size_t>(j + 1) * kLanes;
-  };
-  const auto mark_outside = [&](double* row, int j) { infinity.Store(cell(row, j)); };
+  T* previous;
+  T* current;
+  if constexpr (kScreen) {
+    previous = batch.screen_previous.data();
+    current = batch.screen_current.data();
+  } else {
+    previous = batch.previous.data();
+    current = batch.current.data();
+  }
+  double limit[kLanes];
+  for (int l = 0; l < kLanes; ++l) {
+    limit[l] = kScreen ? batch.abandon[l] * ScreenSlack(n, batch.length[l]) : batch.abandon[l];
+  }
+  const Cells infinity = Cells::All(std::numeric_limits<T>::infinity());
+  const auto cell = [](T* row, int j) { return row + static_cast<std::size_t>(j + 1) * kLanes; };
+  const auto mark_outside = [&](T* row, int j) { infinity.Store(cell(row, j)); };
   bool alive[kLanes];
   int alive_count = 0;
   for (int l = 0; l < kLanes; ++l) alive_count += (alive[l] = batch.length[l] > 0);
   // Row i's windows; a lane out of the race has an empty one. Of the columns they span, `first`
   // to `last`, `first` only moves right as i grows; `last` falls back when lanes drop out.
   alignas(64) std::int32_t lo[kLanes], hi[kLanes];
-  int first = 0, last = -1;
+  // Columns from `inner` to `inner_last` lie in every live lane's window, and need no mask.
+  int first = 0, last = -1, inner = 0, inner_last = -1;
   const auto windows_of_row = [&](int i) {
-    first = batch.columns;
-    last = -1;
+    first = inner_last = batch.columns;
+    last = inner = -1;
     for (int l = 0; l < kLanes; ++l) {
       lo[l] = alive[l] ? batch.windows[l]->lo[i] : 1;
       hi[l] = alive[l] ? batch.windows[l]->hi[i] : 0;
       if (alive[l]) {
         first = std::min(first, lo[l]);
         last = std::max(last, hi[l]);
+        inner = std::max(inner, lo[l]);
+        inner_last = std::min(inner_last, hi[l]);
       }
+    }
+    if (inner > inner_last) {
+      inner = last + 1;
+      inner_last = last;
     }
     if (last >= batch.ready) {
       const int to = std::min(batch.columns, std::max(last + 1, batch.ready + 2 * kLanes));
@@ -98,11 +165,11 @@ template <bool kL1, int kBytes>
   };
   const auto costs_of_row = [&](int i) {
     const float* q = batch.query.data() + 3 * static_cast<std::size_t>(i);
-    return RowCosts<kL1>{q[0], q[1], q[2], batch.points.data(), lo, hi};
+    return RowCosts<kL1, T, kBytes>{q[0], q[1], q[2], batch.points.data(), lo, hi};
   };
-  const auto abandon_lanes_above = [&](const double* minimum) {
+  const auto abandon_lanes_above = [&](const T* minimum) {
     for (int l = 0; l < kLanes; ++l) {
-      if (alive[l] && minimum[l] > batch.abandon[l]) {
+      if (alive[l] && minimum[l] > limit[l]) {
         alive[l] = false;
         --alive_count;
       }
@@ -114,12 +181,10 @@ template <bool kL1, int kBytes>
   mark_outside(current, -1);
   windows_of_row(0);
   {
-    const RowCosts<kL1> costs = costs_of_row(0);
+    const auto costs = costs_of_row(0);
     Cells sum = Cells::All(0);
-    alignas(64) double cost[kLanes];
     for (int j = 0; j <= last; ++j) {
-      costs.At(j, cost);
-      sum = sum + Cells::Load(cost);
+      sum = sum + costs.template At<true>(j);
       sum.Store(cell(previous, j));
     }
     abandon_lanes_above(cell(previous, 0));
@@ -133,16 +198,17 @@ template <bool kL1, int kBytes>
     for (int j = computed_last + 1; j <= last; ++j) mark_outside(previous, j);
     // Each vector of lanes is an independent chain.
     Cells left = infinity, row_min = infinity;
-    const RowCosts<kL1> costs = costs_of_row(i);
-    alignas(64) double cost[kLanes];
-    for (int j = first; j <= last; ++j) {
-      costs.At(j, cost);
-      left = Min(Min(Cells::Load(cell(previous, j)), Cells::Load(cell(previous, j - 1))), left) +
-             Cells::Load(cost);
-      left.Store(cell(current, j));
-      row_min = Min(row_min, left);
+    const auto costs = costs_of_row(i);
+    for (int j = first; j < inner; ++j) {
+      Step(costs.template At<true>(j), cell(previous, j), cell(current, j), left, row_min);
     }
-    alignas(64) double minimum[kLanes];
+    for (int j = inner; j <= inner_last; ++j) {
+      Step(costs.template At<false>(j), cell(previous, j), cell(current, j), left, row_min);
+    }
+    for (int j = inner_last + 1; j <= last; ++j) {
+      Step(costs.template At<true>(j), cell(previous, j), cell(current, j), left, row_min);
+    }
+    alignas(64) T minimum[kLanes];
     row_min.Store(minimum);
     abandon_lanes_above(minimum);
     computed_last = last;
@@ -152,29 +218,29 @@ template <bool kL1, int kBytes>
     const int m = batch.length[l];
     if (m == 0) continue;
     const double total = alive[l] ? cell(previous, m - 1)[l] : kInfinity;
-    out[l] = total > batch.abandon[l] ? kInfinity : total / (n + m);
+    out[l] = total > limit[l] ? kInfinity : total / (n + m);
   }
 }
 
 // The kernel compiled for each instruction set, with its register width.
-template <bool kL1>
+template <bool kL1, typename T>
 [[gnu::target("avx512f")]] void RunBatchAvx512(Batch& batch, double* out) {
-  RunBatch<kL1, RegisterBytes(InstructionSet::kAvx512)>(batch, out);
+  RunBatch<kL1, RegisterBytes(InstructionSet::kAvx512), T>(batch, out);
 }
-template <bool kL1>
+template <bool kL1, typename T>
 [[gnu::target("avx2")]] void RunBatchAvx2(Batch& batch, double* out) {
-  RunBatch<kL1, RegisterBytes(InstructionSet::kAvx2)>(batch, out);
+  RunBatch<kL1, RegisterBytes(InstructionSet::kAvx2), T>(batch, out);
 }
-template <bool kL1>
+template <bool kL1, typename T>
 void RunBatchBaseline(Batch& batch, double* out) {
-  RunBatch<kL1, RegisterBytes(InstructionSet::kBaseline)>(batch, out);
+  RunBatch<kL1, RegisterBytes(InstructionSet::kBaseline), T>(batch, out);
 }
 
-template <bool kL1>
+template <bool kL1, typename T>
 void RunBatchOn(InstructionSet instruction_set, Batch& batch, double* out) {
   using Kernel = void (*)(Batch&, double*);
-  KernelFor<Kernel>(instruction_set, RunBatchBaseline<kL1>, RunBatchAvx2<kL1>, RunBatchAvx512<kL1>)(
-      batch, out);
+  KernelFor<Kernel>(instruction_set, RunBatchBaseline<kL1, T>, RunBatchAvx2<kL1, T>,
+                    RunBatchAvx512<kL1, T>)(batch, out);
 }
 
 template <typename Points, typename Point>
@@ -219,6 +285,8 @@ void Prepare(std::span<const Point> query, std::span<const BatchCandidate<Point>
   // Cells are written before they are read (RunBatch marks the ones outside a row).
   batch.previous.resize(static_cast<std::size_t>(columns + 1) * kLanes);
   batch.current.resize(batch.previous.size());
+  batch.screen_previous.resize(batch.previous.size());
+  batch.screen_current.resize(batch.previous.size());
 }
 
 struct FeatureCoordinates {
@@ -230,25 +298,46 @@ struct SymbolCoordinates {
   }
 };
 
+template <bool kL1, typename T, typename Points, typename Point>
+void RunBatchOf(std::span<const Point> query, std::span<const BatchCandidate<Point>> candidates,
+                double* out, InstructionSet instruction_set) {
+  thread_local Batch batch;
+  Prepare<Points>(query, candidates, batch);
+  double lanes[kLanes];
+  RunBatchOn<kL1, T>(instruction_set, batch, lanes);
+  std::copy(lanes, lanes + candidates.size(), out);
+}
+
+template <bool kL1, typename Points, typename Point>
+void ScreenBatchOf(std::span<const Point> query, std::span<const BatchCandidate<Point>> candidates,
+                   bool* kept, InstructionSet instruction_set) {
+  double lanes[kLanes];
+  RunBatchOf<kL1, float, Points>(query, candidates, lanes, instruction_set);
+  for (std::size_t c = 0; c < candidates.size(); ++c) kept[c] = !std::isinf(lanes[c]);
+}
+
 }  // namespace
 
 void BatchDtw(std::span<const FeaturePoint> query,
               std::span<const BatchCandidate<FeaturePoint>> candidates, double* out,
               InstructionSet instruction_set) {
-  thread_local Batch batch;
-  Prepare<FeatureCoordinates>(query, candidates, batch);
-  double lanes[kLanes];
-  RunBatchOn<false>(instruction_set, batch, lanes);
-  std::copy(lanes, lanes + candidates.size(), out);
+  RunBatchOf<false, double, FeatureCoordinates>(query, candidates, out, instruction_set);
 }
 
 void BatchDtw(std::span<const Symbol> query, std::span<const BatchCandidate<Symbol>> candidates,
               double* out, InstructionSet instruction_set) {
-  thread_local Batch batch;
-  Prepare<SymbolCoordinates>(query, candidates, batch);
-  double lanes[kLanes];
-  RunBatchOn<true>(instruction_set, batch, lanes);
-  std::copy(lanes, lanes + candidates.size(), out);
+  RunBatchOf<true, double, SymbolCoordinates>(query, candidates, out, instruction_set);
+}
+
+void ScreenBatch(std::span<const FeaturePoint> query,
+                 std::span<const BatchCandidate<FeaturePoint>> candidates, bool* kept,
+                 InstructionSet instruction_set) {
+  ScreenBatchOf<false, FeatureCoordinates>(query, candidates, kept, instruction_set);
+}
+
+void ScreenBatch(std::span<const Symbol> query, std::span<const BatchCandidate<Symbol>> candidates,
+                 bool* kept, InstructionSet instruction_set) {
+  ScreenBatchOf<true, SymbolCoordinates>(query, candidates, kept, instruction_set);
 }
 
 }  // namespace motionq::search::internal

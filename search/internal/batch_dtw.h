@@ -7,6 +7,11 @@
 // Candidates of similar lengths share most of the columns a row visits; a batch of very
 // different lengths still returns exact results, only with more masked work.
 //
+// ScreenBatch runs the same recurrence in single precision, with the Euclidean norm taken from
+// the CPU's reciprocal square root estimate instead of a square root: twice as many lanes per
+// register and no divider, about twice as fast. It only tells which candidates may be within
+// their limit; BatchDtw then gives those their exact distances.
+//
 // Pure function; per-thread scratch inside. Every instruction set gives the same bits; one the CPU
 // lacks falls back to the baseline.
 #ifndef MOTIONQ_SEARCH_INTERNAL_BATCH_DTW_H_
@@ -37,6 +42,16 @@ void BatchDtw(std::span<const FeaturePoint> query,
               InstructionSet instruction_set = FastestInstructionSet());
 void BatchDtw(std::span<const Symbol> query, std::span<const BatchCandidate<Symbol>> candidates,
               double* out, InstructionSet instruction_set = FastestInstructionSet());
+
+// A cheaper first pass of the same recurrence: single-precision sums of costs from the
+// reciprocal square root estimate, compared with each candidate's abandon_above widened by their
+// worst error (at most about 0.1%). kept[c] is false only when BatchDtw would abandon candidate c;
+// a candidate kept may still be abandoned there. At most kBatchLanes candidates.
+void ScreenBatch(std::span<const FeaturePoint> query,
+                 std::span<const BatchCandidate<FeaturePoint>> candidates, bool* kept,
+                 InstructionSet instruction_set = FastestInstructionSet());
+void ScreenBatch(std::span<const Symbol> query, std::span<const BatchCandidate<Symbol>> candidates,
+                 bool* kept, InstructionSet instruction_set = FastestInstructionSet());
 
 }  // namespace motionq::search::internal
 

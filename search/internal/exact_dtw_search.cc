@@ -129,10 +129,11 @@ class Cascade {
 
   void AddStats(SearchStats& stats) const {
     stats.skipped += skipped_;
+    stats.dropped_by_screen += dropped_by_screen_;
     stats.abandoned += abandoned_;
     stats.computed += computed_;
   }
-  std::int64_t visited() const { return skipped_ + abandoned_ + computed_; }
+  std::int64_t visited() const { return skipped_ + dropped_by_screen_ + abandoned_ + computed_; }
 
  private:
   struct Candidate {
@@ -143,20 +144,26 @@ class Cascade {
   struct Worker {
     explicit Worker(BandCache& shared) : bands(shared) {}
     WorkerBands bands;
-    std::vector<Candidate> screened;
+    std::vector<Candidate> screened, kept;
   };
 
   // Batches of up to kBatchLanes of `candidates`, in order.
   template <typename Each>
-  static void InBatches(std::vector<Candidate>& candidates, const Each& each) {
+  static void InBatches(const std::vector<Candidate>& candidates, const Each& each) {
     for (std::size_t first = 0; first < candidates.size(); first += kBatchLanes) {
       each(first, std::min<std::size_t>(kBatchLanes, candidates.size() - first));
     }
   }
 
-  BatchCandidate<Point> ForBatch(const Candidate& candidate, double threshold) const {
-    const double cells = double(query_.size()) + double(candidate.points.size());
-    return {candidate.points, candidate.windows, threshold * (1 + kExactMargin) * cells};
+  // candidates[first, first + count) with the current k-th distance as their limit.
+  void FillBatch(const std::vector<Candidate>& candidates, std::size_t first, std::size_t count,
+                 BatchCandidate<Point>* batch) const {
+    const double threshold = top_.threshold();
+    for (std::size_t c = 0; c < count; ++c) {
+      const Candidate& candidate = candidates[first + c];
+      const double cells = double(query_.size()) + double(candidate.points.size());
+      batch[c] = {candidate.points, candidate.windows, threshold * (1 + kExactMargin) * cells};
+    }
   }
 
   void Work(const std::vector<ScreenedClip>& screened, Worker& worker) {
@@ -193,24 +200,43 @@ class Cascade {
       std::sort(
           worker.screened.begin(), worker.screened.end(),
           [](const Candidate& a, const Candidate& b) { return a.points.size() < b.points.size(); });
+      // The screen drops most of them; the exact pass ranks the rest as soon as they fill a
+      // batch, so that the k-th distance tightens early.
+      worker.kept.clear();
       InBatches(worker.screened, [&](std::size_t first, std::size_t count) {
-        const double threshold = top_.threshold();
         BatchCandidate<Point> batch[kBatchLanes];
+        FillBatch(worker.screened, first, count, batch);
+        bool kept[kBatchLanes];
+        ScreenBatch(query_, std::span<const BatchCandidate<Point>>(batch, count), kept);
         for (std::size_t c = 0; c < count; ++c) {
-          batch[c] = ForBatch(worker.screened[first + c], threshold);
-        }
-        double distance[kBatchLanes];
-        BatchDtw(query_, std::span<const BatchCandidate<Point>>(batch, count), distance);
-        for (std::size_t c = 0; c < count; ++c) {
-          if (std::isinf(distance[c])) {
-            ++abandoned_;
+          if (kept[c]) {
+            worker.kept.push_back(worker.screened[first + c]);
           } else {
-            ++computed_;
-            top_.Offer(worker.screened[first + c].id, distance[c]);
+            ++dropped_by_screen_;
           }
         }
+        if (worker.kept.size() >= kBatchLanes) RankKept(worker, kBatchLanes);
       });
+      while (!worker.kept.empty()) RankKept(worker, worker.kept.size());
     }
+  }
+
+  // Exact DTW of the first `count` (at most kBatchLanes) clips the screen kept.
+  void RankKept(Worker& worker, std::size_t count) {
+    count = std::min<std::size_t>(count, kBatchLanes);
+    BatchCandidate<Point> batch[kBatchLanes];
+    FillBatch(worker.kept, 0, count, batch);
+    double distance[kBatchLanes];
+    BatchDtw(query_, std::span<const BatchCandidate<Point>>(batch, count), distance);
+    for (std::size_t c = 0; c < count; ++c) {
+      if (std::isinf(distance[c])) {
+        ++abandoned_;
+      } else {
+        ++computed_;
+        top_.Offer(worker.kept[c].id, distance[c]);
+      }
+    }
+    worker.kept.erase(worker.kept.begin(), worker.kept.begin() + count);
   }
 
   void StopAt(std::size_t at) {
@@ -226,7 +252,7 @@ class Cascade {
   BandCache bands_;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::atomic<std::size_t> next_{0}, stop_{0};
-  std::atomic<std::int64_t> skipped_{0}, abandoned_{0}, computed_{0};
+  std::atomic<std::int64_t> skipped_{0}, dropped_by_screen_{0}, abandoned_{0}, computed_{0};
 };
 
 }  // namespace

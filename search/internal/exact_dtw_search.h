@@ -2,8 +2,9 @@
 // summaries (segment_summaries.h). Clips are visited in increasing order of their summary
 // bound, so the k-th best distance falls early; a clip is dropped as soon as its summary bound
 // exceeds the current k-th distance, or else by DTW itself, abandoned once every cell of a row
-// exceeds it. DTW runs on 16 clips of similar lengths at once (batch_dtw.h). What is returned is
-// exactly the first k of every clip's DtwDistance sorted by (distance, id).
+// exceeds it: first a single-precision screen, then exact DTW for the clips it keeps, both on
+// 16 clips of similar lengths at once (batch_dtw.h). What is returned is exactly the first k of
+// every clip's DtwDistance sorted by (distance, id).
 //
 // Floating-point care: summary bounds are floats and prune only when above the k-th distance by
 // a relative 1e-4 (their rounding is below 2e-6); DTW abandons above it by a relative 1e-9.

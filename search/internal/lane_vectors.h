@@ -17,6 +17,7 @@ namespace motionq::search::internal {
 
 template <typename T, int kLanes, int kBytes>
 struct Lanes {
+  using Scalar = T;
   typedef T Vector __attribute__((vector_size(kBytes)));
   static constexpr int kWidth = kBytes / static_cast<int>(sizeof(T));
   static constexpr int kParts = kLanes / kWidth;
@@ -60,10 +61,33 @@ struct Lanes {
     for (int p = 0; p < kParts; ++p) x.part[p] = a.part[p] * b.part[p];
     return x;
   }
+  [[gnu::always_inline]] friend Lanes operator|(const Lanes& a, const Lanes& b) {
+    Lanes x;
+#pragma GCC unroll 16
+    for (int p = 0; p < kParts; ++p) x.part[p] = a.part[p] | b.part[p];
+    return x;
+  }
   [[gnu::always_inline]] friend Lanes Min(const Lanes& a, const Lanes& b) {
     Lanes x;
 #pragma GCC unroll 16
     for (int p = 0; p < kParts; ++p) x.part[p] = b.part[p] < a.part[p] ? b.part[p] : a.part[p];
+    return x;
+  }
+  // Per lane of positive floats, an estimate of 1 / sqrt(a) within a relative 1.5 * 2^-12 (the
+  // architecture's bound for rsqrtps; rsqrt14ps: 2^-14). In assembly, because the intrinsics
+  // cannot be called from code that is only later inlined into a function of their target.
+  [[gnu::always_inline]] friend Lanes RsqrtEstimate(const Lanes& a) requires(sizeof(T) == 4) {
+    Lanes x;
+#pragma GCC unroll 16
+    for (int p = 0; p < kParts; ++p) {
+      if constexpr (kBytes == 16) {
+        asm("rsqrtps %1, %0" : "=x"(x.part[p]) : "x"(a.part[p]));
+      } else if constexpr (kBytes == 32) {
+        asm("vrsqrtps %1, %0" : "=x"(x.part[p]) : "x"(a.part[p]));
+      } else {
+        asm("vrsqrt14ps %1, %0" : "=v"(x.part[p]) : "v"(a.part[p]));
+      }
+    }
     return x;
   }
   [[gnu::always_inline]] friend Lanes Max(const Lanes& a, const Lanes& b) {
@@ -73,6 +97,20 @@ struct Lanes {
     return x;
   }
 };
+
+// Per lane: a where `mask` is negative, else b.
+template <typename T, typename Mask, int kLanes, int kBytes>
+[[gnu::always_inline]] inline Lanes<T, kLanes, kBytes> WhereNegative(
+    const Lanes<Mask, kLanes, kBytes>& mask, const Lanes<T, kLanes, kBytes>& a,
+    const Lanes<T, kLanes, kBytes>& b) {
+  static_assert(sizeof(Mask) == sizeof(T));
+  Lanes<T, kLanes, kBytes> x;
+#pragma GCC unroll 16
+  for (int p = 0; p < Lanes<T, kLanes, kBytes>::kParts; ++p) {
+    x.part[p] = mask.part[p] < 0 ? a.part[p] : b.part[p];
+  }
+  return x;
+}
 
 }  // namespace motionq::search::internal
 

@@ -119,10 +119,10 @@ TEST(DtwSearchTest, ExactSearchEqualsBruteForce) {
   }
   // The cascade did its work: some clips dropped at every stage.
   EXPECT_GT(stats.pruned_by_summary, 0);
-  EXPECT_GT(stats.abandoned, 0);
+  EXPECT_GT(stats.dropped_by_screen, 0);
   EXPECT_GT(stats.computed, 0);
-  EXPECT_EQ(stats.screened,
-            stats.pruned_by_summary + stats.skipped + stats.abandoned + stats.computed);
+  EXPECT_EQ(stats.screened, stats.pruned_by_summary + stats.skipped + stats.dropped_by_screen +
+                                stats.abandoned + stats.computed);
 }
 
 TEST(DtwSearchTest, ApproximateSearchRanksItsHistogramCandidatesByDtw) {
