@@ -189,12 +189,14 @@ void RunSize(int size, const Flags& flags, const std::vector<FeatureMatrix>& sou
     }
   }
   // Both over the same queries.
-  std::vector<double> exact_cpu(cpu.begin(), cpu.begin() + brute);
-  std::printf(
-      "brute force (one thread): p50 %.1f ms, CPU %.1f ms over %d queries; on those, exact "
-      "search uses %.1fx less CPU at p50; %d of %d results differ\n",
-      Percentile(brute_latency, 0.5), Percentile(brute_cpu, 0.5), brute,
-      Percentile(brute_cpu, 0.5) / Percentile(exact_cpu, 0.5), mismatches, brute * flags.k);
+  if (brute > 0) {
+    std::vector<double> exact_cpu(cpu.begin(), cpu.begin() + brute);
+    std::printf(
+        "brute force (one thread): p50 %.1f ms, CPU %.1f ms over %d queries; on those, exact "
+        "search uses %.1fx less CPU at p50; %d of %d results differ\n",
+        Percentile(brute_latency, 0.5), Percentile(brute_cpu, 0.5), brute,
+        Percentile(brute_cpu, 0.5) / Percentile(exact_cpu, 0.5), mismatches, brute * flags.k);
+  }
 
   for (int candidates : flags.candidates) {
     search::SearchOptions approximate = exact;

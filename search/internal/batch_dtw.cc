@@ -28,7 +28,9 @@ struct Batch {
   int ready = 0;                                // columns transposed
   void (*transpose)(Batch&, int from, int to);  // writes columns [from, to) of `points`
   const void* lane_points[kLanes] = {};         // each lane's candidate points
-  const BandWindows* windows[kLanes] = {};      // null for an unused lane
+  // Each lane's windows by row (DtwBand's lo and hi); null for an unused lane.
+  const int* window_lo[kLanes] = {};
+  const int* window_hi[kLanes] = {};
   double abandon[kLanes] = {};
   std::int32_t length[kLanes] = {};                    // 0 for an unused lane
   std::vector<double> previous, current;               // [columns + 1][kLanes], column j at j + 1
@@ -144,8 +146,8 @@ template <bool kL1, int kBytes, typename T>
     first = inner_last = batch.columns;
     last = inner = -1;
     for (int l = 0; l < kLanes; ++l) {
-      lo[l] = alive[l] ? batch.windows[l]->lo[i] : 1;
-      hi[l] = alive[l] ? batch.windows[l]->hi[i] : 0;
+      lo[l] = alive[l] ? batch.window_lo[l][i] : 1;
+      hi[l] = alive[l] ? batch.window_hi[l][i] : 0;
       if (alive[l]) {
         first = std::min(first, lo[l]);
         last = std::max(last, hi[l]);
@@ -278,7 +280,8 @@ void Prepare(std::span<const Point> query, std::span<const BatchCandidate<Point>
   for (int l = 0; l < kLanes; ++l) {
     const bool used = l < static_cast<int>(candidates.size());
     batch.lane_points[l] = used ? candidates[l].points.data() : nullptr;
-    batch.windows[l] = used ? candidates[l].windows : nullptr;
+    batch.window_lo[l] = used ? candidates[l].windows->lo.data() : nullptr;
+    batch.window_hi[l] = used ? candidates[l].windows->hi.data() : nullptr;
     batch.abandon[l] = used ? candidates[l].abandon_above : -1.0;
     batch.length[l] = used ? static_cast<std::int32_t>(candidates[l].points.size()) : 0;
   }
