@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <bit>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -26,13 +25,16 @@ constexpr std::size_t kBlocksPerTake = 32;
 // each of its clips.
 constexpr std::array<int, kGroups> kGroupLength = {1,  2,  3,  4,  5,  7,   9,   12,  17,
                                                    23, 33, 46, 65, 91, 129, 182, 257, 363};
-// Sparse-table levels over the segments: level k unites 2^k consecutive segments.
-constexpr int kLevels = std::bit_width(static_cast<unsigned>(kSegments));  // 0..4
+// Unions of consecutive segments are made of entries computed per block (van Herk and
+// Gil-Werman's runs): the segments are cut into runs of a length chosen per query and group;
+// entry s unites segment s with the rest of its run, entry kSegments + s with the start of its
+// run, and kEmptyEntry is empty.
+constexpr int kEntries = 2 * kSegments + 1;
+constexpr int kEmptyEntry = 2 * kSegments;
 constexpr float kEmptyLo = std::numeric_limits<float>::max();
 constexpr float kEmptyHi = -std::numeric_limits<float>::max();
 // Gaps are capped so that an empty segment's (0 windows times a huge gap) stays 0.
 constexpr float kGapCap = 1e18f;
-static_assert(std::has_single_bit(static_cast<unsigned>(kSegments)));
 
 int SegmentOf(int window, int length) {
   return length == 1 ? 0 : std::min(kSegments - 1, kSegments * window / (length - 1));
@@ -57,46 +59,85 @@ double Reach(int n, int min_length, double band_fraction) {
   return band_fraction + 1.0 / (n - 1) + 1.0 / (min_length - 1) + 1e-9;
 }
 
-// One slice's part of the bound: its rows, and the union of segments [first, last] written as
-// two overlapping sparse-table entries (level, first) and (level, second).
+// One slice's part of the bound: its rows, and the union of segments within its reach as the
+// union of two entries.
 struct SliceTerm {
   float rows = 0;
-  int level = 0, first = 0, second = 0;
+  int entries[2] = {kEmptyEntry, kEmptyEntry};
 };
 
-// The slices' terms for the clips of one group (of at least `min_length` windows).
-int SliceTerms(const int* slice_rows, int n, int min_length, double band_fraction,
-               SliceTerm* terms) {
+// The slices' terms for the clips of one group (of at least `min_length` windows), and the run
+// length their entries assume.
+struct SliceTerms {
+  SliceTerm terms[kSlices];
   int count = 0;
+  int run = kSegments;
+};
+
+// Every slice reaches the same width of segments, give or take one, except where its reach is
+// cut by the clip's ends; with runs as long as the narrowest of the uncut, no union spans more
+// than two runs, and a union within one run starts or ends it.
+void MakeSliceTerms(const int* slice_rows, int n, int min_length, double band_fraction,
+                    SliceTerms& out) {
+  int first[kSlices], last[kSlices];
+  out.count = 0;
+  out.run = kSegments;
+  const double reach = Reach(n, min_length, band_fraction);
   for (int r = 0; r < kSlices; ++r) {
     if (slice_rows[r] == 0) continue;
-    int first = 0, last = kSegments - 1;
-    const double reach = Reach(n, min_length, band_fraction);
+    int& f = first[out.count];
+    int& l = last[out.count];
+    f = 0;
+    l = kSegments - 1;
     if (std::isfinite(reach)) {
-      const double from = (double(r) / kSlices - reach) * kSegments;
-      const double to = (double(r + 1) / kSlices + reach) * kSegments;
-      first = std::clamp(static_cast<int>(std::floor(from)), 0, kSegments - 1);
-      last = std::clamp(static_cast<int>(std::floor(to)), 0, kSegments - 1);
+      const int from = static_cast<int>(std::floor((double(r) / kSlices - reach) * kSegments));
+      const int to = static_cast<int>(std::floor((double(r + 1) / kSlices + reach) * kSegments));
+      f = std::clamp(from, 0, kSegments - 1);
+      l = std::clamp(to, 0, kSegments - 1);
+      if (from >= 0 && to < kSegments) out.run = std::min(out.run, l - f + 1);
     }
-    const int level = std::bit_width(static_cast<unsigned>(last - first + 1)) - 1;
-    terms[count++] = {static_cast<float>(slice_rows[r]), level, first, last - (1 << level) + 1};
+    out.terms[out.count++].rows = static_cast<float>(slice_rows[r]);
   }
-  return count;
+  const auto write_entries = [&](int run) {
+    for (int t = 0; t < out.count; ++t) {
+      const int f = first[t], l = last[t];
+      const int run_start = l / run * run, run_end = std::min(kSegments, run_start + run) - 1;
+      int(&entries)[2] = out.terms[t].entries;
+      entries[1] = kEmptyEntry;
+      if (l / run == f / run + 1) {
+        entries[0] = f;
+        entries[1] = kSegments + l;
+      } else if (l / run == f / run && f == run_start) {
+        entries[0] = kSegments + l;
+      } else if (l / run == f / run && l == run_end) {
+        entries[0] = f;
+      } else {
+        return false;
+      }
+    }
+    return true;
+  };
+  // Should the reasoning above fail, one run: each union widened to start at segment 0, which
+  // only lowers the bound.
+  if (!write_entries(out.run)) {
+    out.run = kSegments;
+    for (int t = 0; t < out.count; ++t) {
+      out.terms[t].entries[0] = kSegments + last[t];
+      out.terms[t].entries[1] = kEmptyEntry;
+    }
+  }
 }
 
-// Boxes of a block at the sparse-table levels above 0: table[k][s] unites segments
-// s..s+2^k-1.
+// A block's entries (see kEntries) for the run length of a group's terms.
 struct BlockTable {
-  float lo[kLevels][kSegments][3][kLanes];
-  float hi[kLevels][kSegments][3][kLanes];
+  float lo[kEntries][3][kLanes];
+  float hi[kEntries][3][kLanes];
 };
 
 // The query's side of the bound for one group: its slices, and its envelope over the rows
 // within reach of each clip segment.
 struct QueryTerms {
-  SliceTerm terms[kSlices];
-  int term_count = 0;
-  int max_level = 0;  // of the terms
+  SliceTerms slices;
   const float (*slice_lo)[3] = nullptr;
   const float (*slice_hi)[3] = nullptr;
   const int* slice_of_term = nullptr;
@@ -130,26 +171,32 @@ template <int kBytes>
     sum.Store(squared);
     for (int l = 0; l < kLanes; ++l) columns[l] += count[s][l] * std::sqrt(squared[l]);
   }
-  const SliceTerm* terms = query.terms;
-  const int term_count = query.term_count;
+  const SliceTerm* terms = query.slices.terms;
+  const int term_count = query.slices.count;
   const float(*slice_lo)[3] = query.slice_lo;
   const float(*slice_hi)[3] = query.slice_hi;
   const int* slice_of_term = query.slice_of_term;
-  // Level 0 is the block itself; higher levels only as far as the terms reach.
-  const auto lo_at = [&](int level, int segment, int d) {
-    return level == 0 ? lo[segment][d] : table.lo[level][segment][d];
-  };
-  const auto hi_at = [&](int level, int segment, int d) {
-    return level == 0 ? hi[segment][d] : table.hi[level][segment][d];
-  };
-  for (int k = 1; k <= query.max_level; ++k) {
-    const int half = 1 << (k - 1);
-    for (int s = 0; s + (1 << k) <= kSegments; ++s) {
+  const int run = query.slices.run;
+  for (int start = 0; start < kSegments; start += run) {
+    const int end = std::min(kSegments, start + run);
+    for (int d = 0; d < 3; ++d) {
+      Floats::Load(lo[start][d]).Store(table.lo[kSegments + start][d]);
+      Floats::Load(hi[start][d]).Store(table.hi[kSegments + start][d]);
+      Floats::Load(lo[end - 1][d]).Store(table.lo[end - 1][d]);
+      Floats::Load(hi[end - 1][d]).Store(table.hi[end - 1][d]);
+    }
+    for (int s = start + 1; s < end; ++s) {
       for (int d = 0; d < 3; ++d) {
-        Min(Floats::Load(lo_at(k - 1, s, d)), Floats::Load(lo_at(k - 1, s + half, d)))
-            .Store(table.lo[k][s][d]);
-        Max(Floats::Load(hi_at(k - 1, s, d)), Floats::Load(hi_at(k - 1, s + half, d)))
-            .Store(table.hi[k][s][d]);
+        Min(Floats::Load(table.lo[kSegments + s - 1][d]), Floats::Load(lo[s][d]))
+            .Store(table.lo[kSegments + s][d]);
+        Max(Floats::Load(table.hi[kSegments + s - 1][d]), Floats::Load(hi[s][d]))
+            .Store(table.hi[kSegments + s][d]);
+      }
+    }
+    for (int s = end - 2; s >= start; --s) {
+      for (int d = 0; d < 3; ++d) {
+        Min(Floats::Load(table.lo[s + 1][d]), Floats::Load(lo[s][d])).Store(table.lo[s][d]);
+        Max(Floats::Load(table.hi[s + 1][d]), Floats::Load(hi[s][d])).Store(table.hi[s][d]);
       }
     }
   }
@@ -159,10 +206,10 @@ template <int kBytes>
     const int r = slice_of_term[t];
     Floats sum = zero;
     for (int d = 0; d < 3; ++d) {
-      const Floats union_lo = Min(Floats::Load(lo_at(term.level, term.first, d)),
-                                  Floats::Load(lo_at(term.level, term.second, d)));
-      const Floats union_hi = Max(Floats::Load(hi_at(term.level, term.first, d)),
-                                  Floats::Load(hi_at(term.level, term.second, d)));
+      const Floats union_lo = Min(Floats::Load(table.lo[term.entries[0]][d]),
+                                  Floats::Load(table.lo[term.entries[1]][d]));
+      const Floats union_hi = Max(Floats::Load(table.hi[term.entries[0]][d]),
+                                  Floats::Load(table.hi[term.entries[1]][d]));
       const Floats qlo = Floats::All(slice_lo[r][d]), qhi = Floats::All(slice_hi[r][d]);
       const Floats gap = Max(zero, Max(qlo - union_hi, union_lo - qhi));
       sum = sum + gap * gap;
@@ -387,10 +434,7 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
   for (int g = 0; g < kGroups; ++g) {
     if (groups_[g].ids.empty()) continue;
     QueryTerms& terms = (*group_terms)[g];
-    terms.term_count = SliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms.terms);
-    for (int t = 0; t < terms.term_count; ++t) {
-      terms.max_level = std::max(terms.max_level, terms.terms[t].level);
-    }
+    MakeSliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms.slices);
     terms.slice_lo = slice_lo;
     terms.slice_hi = slice_hi;
     terms.slice_of_term = slice_of_term;
@@ -412,8 +456,14 @@ void SegmentSummaries::FeatureBounds(std::span<const FeaturePoint> query, double
     }
   }
   std::vector<std::unique_ptr<BlockTable>> tables(std::max(1, threads));
-  // Scratch: every level a pass reads is written first.
-  for (auto& table : tables) table = std::make_unique_for_overwrite<BlockTable>();
+  // Scratch: every entry a pass reads is written first, but the empty one, written here.
+  for (auto& table : tables) {
+    table = std::make_unique_for_overwrite<BlockTable>();
+    for (int d = 0; d < 3; ++d) {
+      std::fill_n(table->lo[kEmptyEntry][d], kLanes, kEmptyLo);
+      std::fill_n(table->hi[kEmptyEntry][d], kLanes, kEmptyHi);
+    }
+  }
   const BlockFeatureBoundsKernel block_bounds =
       KernelFor(instruction_set, BlockFeatureBoundsBaseline, BlockFeatureBoundsAvx2,
                 BlockFeatureBoundsAvx512);
@@ -445,27 +495,27 @@ void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_f
   for (int bits = 0; bits < 64; ++bits) {
     disjoint_parts[bits] = ((bits & 3) == 0) + ((bits & 12) == 0) + ((bits & 48) == 0);
   }
-  struct Terms {
-    SliceTerm terms[kSlices];
-    int count = 0;
-  };
-  auto group_terms = std::make_unique<std::array<Terms, kGroups>>();
+  auto group_terms = std::make_unique<std::array<SliceTerms, kGroups>>();
   for (int g = 0; g < kGroups; ++g) {
     if (groups_[g].ids.empty()) continue;
-    Terms& terms = (*group_terms)[g];
-    terms.count = SliceTerms(slice_rows, n, kGroupLength[g], band_fraction, terms.terms);
+    MakeSliceTerms(slice_rows, n, kGroupLength[g], band_fraction, (*group_terms)[g]);
   }
   BoundEveryBlock(out, pool, threads, [&](int, int g, std::size_t b, float* bounds) {
     const Block& block = groups_[g].blocks[b];
-    const Terms& terms = (*group_terms)[g];
-    std::uint8_t table[kLevels][kSegments][kLanes];
-    for (int s = 0; s < kSegments; ++s) {
-      for (int l = 0; l < kLanes; ++l) table[0][s][l] = block.symbols[s][l];
-    }
-    for (int k = 1; k < kLevels; ++k) {
-      for (int s = 0; s + (1 << k) <= kSegments; ++s) {
+    const SliceTerms& terms = (*group_terms)[g];
+    // The entries of kEntries, as symbol bits.
+    std::uint8_t table[kEntries][kLanes] = {};
+    for (int start = 0; start < kSegments; start += terms.run) {
+      const int end = std::min(kSegments, start + terms.run);
+      for (int s = start; s < end; ++s) {
         for (int l = 0; l < kLanes; ++l) {
-          table[k][s][l] = table[k - 1][s][l] | table[k - 1][s + (1 << (k - 1))][l];
+          table[kSegments + s][l] =
+              (s == start ? 0 : table[kSegments + s - 1][l]) | block.symbols[s][l];
+        }
+      }
+      for (int s = end - 1; s >= start; --s) {
+        for (int l = 0; l < kLanes; ++l) {
+          table[s][l] = (s == end - 1 ? 0 : table[s + 1][l]) | block.symbols[s][l];
         }
       }
     }
@@ -473,8 +523,7 @@ void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_f
       float total = 0;
       for (int t = 0; t < terms.count; ++t) {
         const SliceTerm& term = terms.terms[t];
-        const std::uint8_t present =
-            table[term.level][term.first][l] | table[term.level][term.second][l];
+        const std::uint8_t present = table[term.entries[0]][l] | table[term.entries[1]][l];
         total += term.rows * disjoint_parts[present & slice_bits[slice_of_term[t]]];
       }
       bounds[l] = total / (n + block.length[l]);

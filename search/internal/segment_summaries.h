@@ -12,8 +12,9 @@
 // overlap that range. Every row therefore costs at least the distance between its slice's box
 // and that union, and the sum over rows bounds the DTW cost. Clips are grouped by length, so
 // that each group can use the ranges of its shortest clip, and stored in blocks of kLanes
-// clips, coordinate-major, for vector code; unions of segment ranges come from a sparse table
-// built per block.
+// clips, coordinate-major, for vector code; the unions of segment ranges are each two of the
+// prefix and suffix boxes of runs of segments, built per block (van Herk and Gil-Werman's
+// sliding extrema).
 //
 // Not synchronised: the bounds may be computed concurrently; Add/Remove/Clear need exclusion.
 // A bound pass may split its blocks over `threads` threads of a WorkerPool.
