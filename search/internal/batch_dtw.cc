@@ -142,23 +142,29 @@ template <bool kL1, int kBytes, typename T>
   alignas(64) std::int32_t lo[kLanes], hi[kLanes];
   // Columns from `inner` to `inner_last` lie in every live lane's window, and need no mask.
   int first = 0, last = -1, inner = 0, inner_last = -1;
-  const auto windows_of_row = [&](int i) {
-    first = inner_last = batch.columns;
-    last = inner = -1;
+  const auto windows_of_row = [&](int i) __attribute__((always_inline)) {
+    // In locals, which the compiler keeps in registers.
+    int row_first = batch.columns, row_last = -1, row_inner = -1, row_inner_last = batch.columns;
     for (int l = 0; l < kLanes; ++l) {
-      lo[l] = alive[l] ? batch.window_lo[l][i] : 1;
-      hi[l] = alive[l] ? batch.window_hi[l][i] : 0;
+      const std::int32_t lane_lo = alive[l] ? batch.window_lo[l][i] : 1;
+      const std::int32_t lane_hi = alive[l] ? batch.window_hi[l][i] : 0;
+      lo[l] = lane_lo;
+      hi[l] = lane_hi;
       if (alive[l]) {
-        first = std::min(first, lo[l]);
-        last = std::max(last, hi[l]);
-        inner = std::max(inner, lo[l]);
-        inner_last = std::min(inner_last, hi[l]);
+        row_first = std::min(row_first, lane_lo);
+        row_last = std::max(row_last, lane_hi);
+        row_inner = std::max(row_inner, lane_lo);
+        row_inner_last = std::min(row_inner_last, lane_hi);
       }
     }
-    if (inner > inner_last) {
-      inner = last + 1;
-      inner_last = last;
+    if (row_inner > row_inner_last) {
+      row_inner = row_last + 1;
+      row_inner_last = row_last;
     }
+    first = row_first;
+    last = row_last;
+    inner = row_inner;
+    inner_last = row_inner_last;
     if (last >= batch.ready) {
       const int to = std::min(batch.columns, std::max(last + 1, batch.ready + 2 * kLanes));
       batch.transpose(batch, batch.ready, to);
