@@ -76,8 +76,8 @@ struct RowCosts {
         cost = Max(d0, zero - d0) + Max(d1, zero - d1) + Max(d2, zero - d2);
       } else {
         const Cells squared = d0 * d0 + d1 * d1 + d2 * d2;
-        // Below 1e-30, x / sqrt(1e-30) < sqrt(x); at 0 the cost is 0.
-        cost = squared * RsqrtEstimate(Max(squared, Cells::All(1e-30f)));
+        // x / sqrt(x + 1e-30) is at most sqrt(x), and 0 at 0.
+        cost = squared * RsqrtEstimate(squared + Cells::All(1e-30f));
       }
       if constexpr (!kMasked) return cost;
       const Indices column = Indices::All(j);
