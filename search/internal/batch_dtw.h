@@ -12,8 +12,10 @@
 // register and no divider, about twice as fast. It only tells which candidates may be within
 // their limit; BatchDtw then gives those their exact distances.
 //
-// Pure function; per-thread scratch inside. Every instruction set gives the same bits; one the CPU
-// lacks falls back to the baseline.
+// Pure functions; per-thread scratch inside. BatchDtw gives the same bits on every instruction
+// set; ScreenBatch's estimate is the CPU's own, so which candidates it keeps may differ from one
+// CPU to another, never by dropping one that BatchDtw keeps. An instruction set the CPU lacks
+// falls back to the baseline.
 #ifndef MOTIONQ_SEARCH_INTERNAL_BATCH_DTW_H_
 #define MOTIONQ_SEARCH_INTERNAL_BATCH_DTW_H_
 
