@@ -67,6 +67,13 @@ double Dtw(int n, int m, const DtwOptions& options, const RowCosts& row_costs) {
   return previous[m] / (n + m);
 }
 
+// std::lround for x >= 0 (half away from zero), without its library call: x - floor(x) is
+// exact there.
+int RoundHalfUp(double x) {
+  const double below = std::floor(x);
+  return static_cast<int>(x - below >= 0.5 ? below + 1 : below);
+}
+
 }  // namespace
 
 void DtwBand(int n, int m, double band_fraction, BandWindows& windows) {
@@ -78,7 +85,7 @@ void DtwBand(int n, int m, double band_fraction, BandWindows& windows) {
   auto position = [n](int i) { return n == 1 ? 0.0 : static_cast<double>(i) / (n - 1); };
   for (int i = 0; i < n; ++i) {
     const double t = position(i);
-    const int diagonal = static_cast<int>(std::lround(t * (m - 1)));
+    const int diagonal = RoundHalfUp(t * (m - 1));
     lo[i] = std::clamp(static_cast<int>(std::ceil((t - band_fraction) * (m - 1))), 0, diagonal);
     hi[i] =
         std::clamp(static_cast<int>(std::floor((t + band_fraction) * (m - 1))), diagonal, m - 1);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -59,6 +61,36 @@ TEST(DtwTest, BandOnlyRaisesTheCostAndFullBandChangesNothing) {
     const double banded = DtwDistance(a, b, {.band_fraction = 0.1});
     EXPECT_TRUE(std::isfinite(banded));  // a path always exists
     EXPECT_GE(banded, full - 1e-12);
+  }
+}
+
+// The band's definition: row i of n at normalised time t = i / (n - 1) may use the columns within
+// band_fraction of t, never fewer than the diagonal's, each row reaching where the next starts.
+TEST(DtwTest, BandWindowsFollowTheirDefinition) {
+  BandWindows windows;
+  for (int n = 1; n <= 40; ++n) {
+    for (int m = 1; m <= 40; ++m) {
+      for (const double band : {0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 0.99}) {
+        DtwBand(n, m, band, windows);
+        for (int i = 0; i < n; ++i) {
+          const double t = n == 1 ? 0.0 : double(i) / (n - 1);
+          const int diagonal = static_cast<int>(std::lround(t * (m - 1)));
+          const int lo = std::clamp(static_cast<int>(std::ceil((t - band) * (m - 1))), 0, diagonal);
+          int hi = std::clamp(static_cast<int>(std::floor((t + band) * (m - 1))), diagonal, m - 1);
+          if (i + 1 < n) {
+            const double next = double(i + 1) / (n - 1);
+            const int next_diagonal = static_cast<int>(std::lround(next * (m - 1)));
+            hi = std::max(hi, std::clamp(static_cast<int>(std::ceil((next - band) * (m - 1))), 0,
+                                         next_diagonal) -
+                                  1);
+          } else {
+            hi = m - 1;
+          }
+          ASSERT_EQ(windows.lo[i], lo) << n << " x " << m << " band " << band << " row " << i;
+          ASSERT_EQ(windows.hi[i], hi) << n << " x " << m << " band " << band << " row " << i;
+        }
+      }
+    }
   }
 }
 
