@@ -90,9 +90,11 @@ struct RowCosts {
         single[l] = kL1 ? std::abs(d0) + std::abs(d1) + std::abs(d2)
                         : std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
       }
-      for (int l = 0; l < kLanes && kMasked; ++l) {
-        const std::int32_t outside = (j - lo[l]) | (hi[l] - j);  // negative outside [lo, hi]
-        single[l] = outside < 0 ? std::numeric_limits<float>::infinity() : single[l];
+      if constexpr (kMasked) {
+        for (int l = 0; l < kLanes; ++l) {
+          const std::int32_t outside = (j - lo[l]) | (hi[l] - j);  // negative outside [lo, hi]
+          single[l] = outside < 0 ? std::numeric_limits<float>::infinity() : single[l];
+        }
       }
       alignas(64) double cost[kLanes];
       for (int l = 0; l < kLanes; ++l) cost[l] = single[l];

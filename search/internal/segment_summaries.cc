@@ -503,8 +503,9 @@ void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_f
   BoundEveryBlock(out, pool, threads, [&](int, int g, std::size_t b, float* bounds) {
     const Block& block = groups_[g].blocks[b];
     const SliceTerms& terms = (*group_terms)[g];
-    // The entries of kEntries, as symbol bits.
-    std::uint8_t table[kEntries][kLanes] = {};
+    // The entries of kEntries, as symbol bits; the runs below write all but the empty one.
+    std::uint8_t table[kEntries][kLanes];
+    std::fill_n(table[kEmptyEntry], kLanes, 0);
     for (int start = 0; start < kSegments; start += terms.run) {
       const int end = std::min(kSegments, start + terms.run);
       for (int s = start; s < end; ++s) {
