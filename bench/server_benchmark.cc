@@ -14,7 +14,7 @@
 // Measured:
 //   engine      MotionEngine::SearchById called in-process (no gRPC): p50 / p99, every mode.
 //   latency     one client thread, sequential calls: p50 / p99 of echo, SearchById with
-//               histogram ranking only (RERANK_NONE), approximate (16 histogram candidates
+//               histogram ranking only (RERANK_NONE), approximate (16 profile candidates
 //               ranked by DTW) and exact DTW (the default, over --latency-calls / 50 calls);
 //               random query ids. Measured in blocks of calls, the kinds taking turns (one
 //               block per kind per round).

@@ -129,13 +129,17 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
   const int cores = pool_.helpers() + 1;
   const int threads = options.threads == 0 ? cores : std::min(options.threads, cores);
   std::vector<internal::ScreenedClip> screened;
-  std::unordered_map<std::int64_t, double> histogram_distance;
-  if (options.candidates > 0) {
-    // Approximate: the nearest by histogram, in that order (so the k-th distance falls early).
-    for (const SearchHit& hit :
-         HistogramSearch(query, options, std::max(options.k, options.candidates))) {
-      screened.push_back({0.0f, hit.clip->clip_id, hit.clip.get()});
-      histogram_distance.emplace(hit.clip->clip_id, hit.histogram_distance);
+  const auto admitted = [&](const internal::ScreenedClip& screened_clip) {
+    return options.exclude != screened_clip.id && options.filter.Matches(*screened_clip.clip);
+  };
+  const bool approximate = options.candidates > 0;
+  if (approximate) {
+    // The nearest by profile distance, visited in that order (so the k-th distance falls early).
+    const std::size_t shortlist = std::max(options.k, options.candidates);
+    if (symbols) {
+      summaries_.NearestBySymbolProfile(query.symbols, shortlist, admitted, screened);
+    } else {
+      summaries_.NearestByFeatureProfile(query.features, shortlist, admitted, screened);
     }
   } else {
     screened.reserve(summaries_.size());
@@ -145,30 +149,25 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
       summaries_.FeatureBounds(query.features, options.band_fraction, screened, pool_, threads);
     }
   }
-  // Clips the search may rank: not excluded, passing the filter (the approximate candidates
-  // already do).
-  const auto admitted = [&](const internal::ScreenedClip& screened_clip) -> const IndexedClipInfo* {
-    if (options.exclude == screened_clip.id) return nullptr;
-    const IndexedClipInfo& clip = *screened_clip.clip;
-    if (options.candidates == 0 && !options.filter.Matches(clip)) return nullptr;
-    return &clip;
-  };
+  const internal::ScreenedBounds bounds =
+      approximate ? internal::ScreenedBounds::kVisitOrder : internal::ScreenedBounds::kLowerBounds;
   std::vector<Neighbor> neighbors;
   if (symbols) {
     neighbors = internal::ExactDtwSearch<Symbol>(
-        query.symbols, screened, options.k, options.band_fraction,
+        query.symbols, screened, bounds, options.k, options.band_fraction,
         [&](const internal::ScreenedClip& screened_clip) {
-          const IndexedClipInfo* clip = admitted(screened_clip);
-          return clip ? std::span<const Symbol>(clip->symbols) : std::span<const Symbol>();
+          return approximate || admitted(screened_clip)
+                     ? std::span<const Symbol>(screened_clip.clip->symbols)
+                     : std::span<const Symbol>();
         },
         pool_, threads, stats);
   } else {
     neighbors = internal::ExactDtwSearch<FeaturePoint>(
-        query.features, screened, options.k, options.band_fraction,
+        query.features, screened, bounds, options.k, options.band_fraction,
         [&](const internal::ScreenedClip& screened_clip) {
-          const IndexedClipInfo* clip = admitted(screened_clip);
-          return clip ? std::span<const FeaturePoint>(clip->features)
-                      : std::span<const FeaturePoint>();
+          return approximate || admitted(screened_clip)
+                     ? std::span<const FeaturePoint>(screened_clip.clip->features)
+                     : std::span<const FeaturePoint>();
         },
         pool_, threads, stats);
   }
@@ -177,11 +176,8 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
   hits.reserve(neighbors.size());
   for (const Neighbor& neighbor : neighbors) {
     std::shared_ptr<const IndexedClipInfo> clip = clips_.at(neighbor.id);
-    auto known = histogram_distance.find(neighbor.id);
     const double histogram =
-        known != histogram_distance.end()
-            ? known->second
-            : HistogramDistance(stored_query, AsStored(clip->histogram), options.metric);
+        HistogramDistance(stored_query, AsStored(clip->histogram), options.metric);
     hits.push_back({std::move(clip), neighbor.distance, histogram});
   }
   return hits;

@@ -4,8 +4,9 @@
 // the clips' normalised window features or their symbol sequences. DTW rankings are exact by
 // default: the k nearest clips by DTW among every clip that passes the filter, exactly as
 // DtwDistance over each of them and a sort by (distance, id) would give them. With
-// `candidates` > 0 they are approximate: only the `candidates` nearest clips by histogram
-// distance are ranked by DTW (faster; recall measured in bench/README.md).
+// `candidates` > 0 they are approximate: only a shortlist of the `candidates` clips nearest by
+// profile (their mean points over slices of normalised time, internal/segment_summaries.h) is
+// ranked by DTW (faster; recall measured in bench/README.md).
 #ifndef MOTIONQ_SEARCH_QUERY_H_
 #define MOTIONQ_SEARCH_QUERY_H_
 
@@ -48,7 +49,7 @@ struct SearchOptions {
   int k = 10;  // 1..kMaxK
   HistogramMetric metric = HistogramMetric::kChiSquare;
   Rerank rerank = Rerank::kDtwFeatures;
-  // 0: exact. C > 0: approximate, the C nearest by histogram ranked by DTW (at least k).
+  // 0: exact. C > 0: approximate, the C nearest by profile ranked by DTW (at least k).
   int candidates = 0;
   double band_fraction = kDefaultBand;
   IndexFilter filter;

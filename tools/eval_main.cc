@@ -64,7 +64,7 @@ void AddEvalFlags(CLI::App& app, EvalFlags* flags) {
   AddChoice(app, "--rerank", &flags->rerank, kRerankNames, "NAME",
             "what ranks the neighbours: DTW over features or symbols, or none (histogram)");
   AddInteger(app, "--rerank-candidates,--rerank_candidates", &flags->rerank_candidates, 0, 100000,
-             "N", "0: exact DTW over every clip; N: the N nearest by histogram ranked by DTW");
+             "N", "0: exact DTW over every clip; N: the N nearest by profile ranked by DTW");
   AddNumber(app, "--band", &flags->band, 0, 1, "FRACTION",
             "DTW Sakoe-Chiba band as a fraction of the length (1: none)");
   AddText(app, "--seeds", &flags->seeds, "N,N,...",

@@ -190,7 +190,7 @@ Command SearchCommand() {
             AddInteger(app, "--rerank-candidates,--candidates", &flags->rerank_candidates, 0,
                        100000, "N",
                        "0: exact DTW over every clip; N: approximate, the N nearest by "
-                       "histogram ranked by DTW (faster)");
+                       "profile (mean features over 8 slices of time) ranked by DTW (faster)");
             AddNumber(app, "--band", &flags->band, 0, 1, "FRACTION",
                       "DTW Sakoe-Chiba band as a fraction of normalised time")
                 ->default_str("the server's, 0.2");

@@ -101,10 +101,11 @@ class WorkerBands {
 template <typename Point>
 class Cascade {
  public:
-  Cascade(std::span<const Point> query, int k, double band_fraction,
+  Cascade(std::span<const Point> query, ScreenedBounds bounds, int k, double band_fraction,
           const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of,
           WorkerPool& pool, int threads)
       : query_(query),
+        prune_(bounds == ScreenedBounds::kLowerBounds),
         sequence_of_(sequence_of),
         pool_(pool),
         top_(std::max(k, 1)),
@@ -180,7 +181,7 @@ class Cascade {
           __builtin_prefetch(&ahead.symbols);
         }
         const ScreenedClip& clip = screened[at];
-        if (SummaryPrunes(clip.bound, top_.threshold())) {
+        if (prune_ && SummaryPrunes(clip.bound, top_.threshold())) {
           StopAt(at);
           break;
         }
@@ -246,6 +247,7 @@ class Cascade {
   }
 
   const std::span<const Point> query_;
+  const bool prune_;
   const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of_;
   WorkerPool& pool_;
   TopK top_;
@@ -259,11 +261,12 @@ class Cascade {
 
 template <typename Point>
 std::vector<Neighbor> ExactDtwSearch(
-    std::span<const Point> query, std::vector<ScreenedClip>& screened, int k, double band_fraction,
+    std::span<const Point> query, std::vector<ScreenedClip>& screened, ScreenedBounds bounds, int k,
+    double band_fraction,
     const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of, WorkerPool& pool,
     int threads, SearchStats* stats) {
   if (k <= 0 || query.empty()) return {};
-  Cascade<Point> cascade(query, k, band_fraction, sequence_of, pool, threads);
+  Cascade<Point> cascade(query, bounds, k, band_fraction, sequence_of, pool, threads);
   std::size_t begin = 0, end = screened.size();
   // Rounds: the next batch of smallest bounds, sorted and visited; what the k-th distance then
   // prunes is dropped before the next round. Rounds grow so that a poor first threshold costs
@@ -276,13 +279,14 @@ std::vector<Neighbor> ExactDtwSearch(
     std::sort(screened.begin() + begin, screened.begin() + stop, ScreenedBefore);
     if (cascade.Visit(screened, begin, stop) < stop) break;
     begin = stop;
+    round *= 4;
+    if (bounds == ScreenedBounds::kVisitOrder) continue;
     const double threshold = cascade.threshold();
     end = std::partition(screened.begin() + begin, screened.begin() + end,
                          [threshold](const ScreenedClip& clip) {
                            return !SummaryPrunes(clip.bound, threshold);
                          }) -
           screened.begin();
-    round *= 4;
   }
   if (stats != nullptr) {
     stats->screened += static_cast<std::int64_t>(screened.size());
@@ -293,11 +297,11 @@ std::vector<Neighbor> ExactDtwSearch(
 }
 
 template std::vector<Neighbor> ExactDtwSearch<FeaturePoint>(
-    std::span<const FeaturePoint>, std::vector<ScreenedClip>&, int, double,
+    std::span<const FeaturePoint>, std::vector<ScreenedClip>&, ScreenedBounds, int, double,
     const std::function<std::span<const FeaturePoint>(const ScreenedClip&)>&, WorkerPool&, int,
     SearchStats*);
 template std::vector<Neighbor> ExactDtwSearch<Symbol>(
-    std::span<const Symbol>, std::vector<ScreenedClip>&, int, double,
+    std::span<const Symbol>, std::vector<ScreenedClip>&, ScreenedBounds, int, double,
     const std::function<std::span<const Symbol>(const ScreenedClip&)>&, WorkerPool&, int,
     SearchStats*);
 

@@ -4,7 +4,8 @@
 // exceeds the current k-th distance, or else by DTW itself, abandoned once every cell of a row
 // exceeds it: first a single-precision screen, then exact DTW for the clips it keeps, both on
 // 16 clips of similar lengths at once (batch_dtw.h). What is returned is exactly the first k of
-// every clip's DtwDistance sorted by (distance, id).
+// every clip's DtwDistance sorted by (distance, id). An approximate search passes its shortlist
+// in the order to visit it, and gets the exact k nearest of the shortlist.
 //
 // Floating-point care: summary bounds are floats and prune only when above the k-th distance by
 // a relative 1e-4 (their rounding is below 2e-6); DTW abandons above it by a relative 1e-9.
@@ -27,11 +28,17 @@
 
 namespace motionq::search::internal {
 
+// What the screened clips' `bound` holds: lower bounds (clips above the k-th distance are
+// dropped unseen), or only the order to visit them in (every clip is ranked: an approximate
+// search's shortlist, with the exact k nearest of it returned).
+enum class ScreenedBounds : std::uint8_t { kLowerBounds, kVisitOrder };
+
 // `sequence_of(clip)` returns the screened clip's sequence, or an empty span to skip it.
 // `screened` is reordered.
 template <typename Point>
 std::vector<Neighbor> ExactDtwSearch(
-    std::span<const Point> query, std::vector<ScreenedClip>& screened, int k, double band_fraction,
+    std::span<const Point> query, std::vector<ScreenedClip>& screened, ScreenedBounds bounds, int k,
+    double band_fraction,
     const std::function<std::span<const Point>(const ScreenedClip&)>& sequence_of, WorkerPool& pool,
     int threads, SearchStats* stats);
 

@@ -43,6 +43,78 @@ int SliceOf(int row, int rows) {
   return rows == 1 ? 0 : std::min(kSlices - 1, kSlices * row / (rows - 1));
 }
 
+constexpr int kProfileSlices = SegmentSummaries::kProfileSlices;
+static_assert(kSegments % kProfileSlices == 0);
+
+using Profile = SegmentSummaries::Profile;
+
+// The mean point of each profile slice (whole segments) of a non-empty sequence, as
+// coordinate(point, d) reads it; a slice no window falls in (short clips) takes the window
+// nearest its middle.
+template <typename Point, typename Coordinate>
+Profile ProfileOf(std::span<const Point> points, const Coordinate& coordinate) {
+  const int length = static_cast<int>(points.size());
+  double sum[kProfileSlices][3] = {};
+  int count[kProfileSlices] = {};
+  for (int j = 0; j < length; ++j) {
+    const int s = SegmentOf(j, length) / (kSegments / kProfileSlices);
+    ++count[s];
+    for (int d = 0; d < 3; ++d) sum[s][d] += coordinate(points[j], d);
+  }
+  Profile profile;
+  for (int s = 0; s < kProfileSlices; ++s) {
+    const int middle = static_cast<int>((length - 1) * (s + 0.5) / kProfileSlices + 0.5);
+    for (int d = 0; d < 3; ++d) {
+      const double mean = count[s] > 0 ? sum[s][d] / count[s] : coordinate(points[middle], d);
+      profile[s][d] = static_cast<std::int16_t>(
+          std::lround(std::clamp(mean * SegmentSummaries::kProfileScale, -32767.0, 32767.0)));
+    }
+  }
+  return profile;
+}
+
+float FeatureCoordinate(const FeaturePoint& point, int d) { return point[d]; }
+float SymbolCoordinate(Symbol symbol, int d) {
+  return motionq::internal::kSymbolActiveParts[static_cast<int>(symbol)][d] ? 1.0f : 0.0f;
+}
+
+// The profile distance of each lane of a block to the query's profile; inlined into a function
+// per instruction set, whose vector width the loops over lanes take.
+template <bool kEuclidean>
+[[gnu::always_inline]] inline void BlockProfileDistances(const std::int16_t (*profile)[3][kLanes],
+                                                         const Profile& query, float* out) {
+  float total[kLanes] = {};
+  for (int s = 0; s < kProfileSlices; ++s) {
+    float slice[kLanes] = {};
+    for (int d = 0; d < 3; ++d) {
+      for (int l = 0; l < kLanes; ++l) {
+        const float gap = static_cast<float>(profile[s][d][l] - query[s][d]);
+        slice[l] += kEuclidean ? gap * gap : std::abs(gap);
+      }
+    }
+    for (int l = 0; l < kLanes; ++l) total[l] += kEuclidean ? std::sqrt(slice[l]) : slice[l];
+  }
+  for (int l = 0; l < kLanes; ++l) {
+    out[l] = total[l] / (kProfileSlices * SegmentSummaries::kProfileScale);
+  }
+}
+
+template <bool kEuclidean>
+[[gnu::target("avx512f")]] void BlockProfileDistancesAvx512(
+    const std::int16_t (*profile)[3][kLanes], const Profile& query, float* out) {
+  BlockProfileDistances<kEuclidean>(profile, query, out);
+}
+template <bool kEuclidean>
+[[gnu::target("avx2")]] void BlockProfileDistancesAvx2(const std::int16_t (*profile)[3][kLanes],
+                                                       const Profile& query, float* out) {
+  BlockProfileDistances<kEuclidean>(profile, query, out);
+}
+template <bool kEuclidean>
+void BlockProfileDistancesBaseline(const std::int16_t (*profile)[3][kLanes], const Profile& query,
+                                   float* out) {
+  BlockProfileDistances<kEuclidean>(profile, query, out);
+}
+
 std::uint8_t SymbolBits(Symbol symbol) {
   const auto& active = motionq::internal::kSymbolActiveParts[static_cast<int>(symbol)];
   std::uint8_t bits = 0;
@@ -255,7 +327,9 @@ int SegmentSummaries::GroupOf(int length) {
   return group;
 }
 
-void SegmentSummaries::ClearLane(Block& block, std::size_t l) {
+void SegmentSummaries::ClearLane(Group& group, std::size_t lane) {
+  Block& block = group.blocks[lane / kLanes];
+  const std::size_t l = lane % kLanes;
   for (int s = 0; s < kSegments; ++s) {
     for (int d = 0; d < 3; ++d) {
       block.lo[s][d][l] = kEmptyLo;
@@ -263,6 +337,12 @@ void SegmentSummaries::ClearLane(Block& block, std::size_t l) {
     }
     block.symbols[s][l] = 0;
     block.count[s][l] = 0;
+  }
+  for (int s = 0; s < kProfileSlices; ++s) {
+    for (int d = 0; d < 3; ++d) {
+      group.feature_profiles[lane / kLanes].mean[s][d][l] = 0;
+      group.symbol_profiles[lane / kLanes].mean[s][d][l] = 0;
+    }
   }
   block.length[l] = 1;
 }
@@ -272,7 +352,7 @@ void SegmentSummaries::WriteLane(Group& group, std::size_t lane,
                                  std::span<const Symbol> symbols) {
   Block& block = group.blocks[lane / kLanes];
   const std::size_t l = lane % kLanes;
-  ClearLane(block, l);
+  ClearLane(group, lane);
   const int length = static_cast<int>(features.size());
   const bool with_symbols = symbols.size() == features.size();
   for (int j = 0; j < length; ++j) {
@@ -286,6 +366,14 @@ void SegmentSummaries::WriteLane(Group& group, std::size_t lane,
     block.symbols[s][l] |= with_symbols ? SymbolBits(symbols[j]) : 0x3f;
   }
   block.length[l] = static_cast<float>(length);
+  const Profile feature_profile = ProfileOf(features, FeatureCoordinate);
+  const Profile symbol_profile = with_symbols ? ProfileOf(symbols, SymbolCoordinate) : Profile{};
+  for (int s = 0; s < kProfileSlices; ++s) {
+    for (int d = 0; d < 3; ++d) {
+      group.feature_profiles[lane / kLanes].mean[s][d][l] = feature_profile[s][d];
+      group.symbol_profiles[lane / kLanes].mean[s][d][l] = symbol_profile[s][d];
+    }
+  }
 }
 
 void SegmentSummaries::CopyLane(Group& group, std::size_t from, std::size_t to) {
@@ -299,6 +387,13 @@ void SegmentSummaries::CopyLane(Group& group, std::size_t from, std::size_t to) 
     }
     b.symbols[s][o] = a.symbols[s][i];
     b.count[s][o] = a.count[s][i];
+  }
+  for (int s = 0; s < kProfileSlices; ++s) {
+    for (int d = 0; d < 3; ++d) {
+      for (auto* profiles : {&group.feature_profiles, &group.symbol_profiles}) {
+        (*profiles)[to / kLanes].mean[s][d][o] = (*profiles)[from / kLanes].mean[s][d][i];
+      }
+    }
   }
   b.length[o] = a.length[i];
   group.ids[to] = group.ids[from];
@@ -316,7 +411,9 @@ void SegmentSummaries::Add(const IndexedClipInfo& clip) {
   const std::size_t lane = group.ids.size();
   if (lane % kLanes == 0) {
     group.blocks.emplace_back();
-    for (std::size_t l = 0; l < kLanes; ++l) ClearLane(group.blocks.back(), l);
+    group.feature_profiles.emplace_back();
+    group.symbol_profiles.emplace_back();
+    for (std::size_t l = 0; l < kLanes; ++l) ClearLane(group, lane + l);
   }
   group.ids.push_back(id);
   group.clips.push_back(&clip);
@@ -332,16 +429,22 @@ bool SegmentSummaries::Remove(std::int64_t id) {
   Group& group = groups_[slot.group];
   const std::size_t last = group.ids.size() - 1;
   if (slot.lane != last) CopyLane(group, last, slot.lane);
-  ClearLane(group.blocks[last / kLanes], last % kLanes);
+  ClearLane(group, last);
   group.ids.pop_back();
   group.clips.pop_back();
-  if (group.ids.size() % kLanes == 0) group.blocks.pop_back();
+  if (group.ids.size() % kLanes == 0) {
+    group.blocks.pop_back();
+    group.feature_profiles.pop_back();
+    group.symbol_profiles.pop_back();
+  }
   return true;
 }
 
 void SegmentSummaries::Clear() {
   for (Group& group : groups_) {
     group.blocks.clear();
+    group.feature_profiles.clear();
+    group.symbol_profiles.clear();
     group.ids.clear();
     group.clips.clear();
   }
@@ -362,6 +465,8 @@ void SegmentSummaries::Reserve(std::span<const IndexedClipInfo> clips) {
     group.ids.reserve(total);
     group.clips.reserve(total);
     group.blocks.reserve((total + kLanes - 1) / kLanes);
+    group.feature_profiles.reserve(group.blocks.capacity());
+    group.symbol_profiles.reserve(group.blocks.capacity());
   }
   where_.reserve(where_.size() + stored);
 }
@@ -530,6 +635,63 @@ void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_f
       bounds[l] = total / (n + block.length[l]);
     }
   });
+}
+
+template <bool kEuclidean>
+void SegmentSummaries::NearestByProfile(
+    const Profile& query,
+    std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>> Group::*profiles,
+    std::size_t count, const std::function<bool(const ScreenedClip&)>& admit,
+    std::vector<ScreenedClip>& out) const {
+  out.clear();
+  if (count == 0) return;
+  const auto before = [](const ScreenedClip& a, const ScreenedClip& b) {
+    return a.bound < b.bound || (a.bound == b.bound && a.id < b.id);
+  };
+  const auto block_distances =
+      KernelFor(FastestInstructionSet(), BlockProfileDistancesBaseline<kEuclidean>,
+                BlockProfileDistancesAvx2<kEuclidean>, BlockProfileDistancesAvx512<kEuclidean>);
+  // A max-heap of the nearest so far: most clips are turned away by one comparison.
+  out.reserve(count + 1);
+  for (const Group& group : groups_) {
+    for (std::size_t b = 0; b < (group.*profiles).size(); ++b) {
+      float distances[kLanes];
+      block_distances((group.*profiles)[b].mean, query, distances);
+      const std::size_t first = b * kLanes;
+      const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - first);
+      for (std::size_t l = 0; l < lanes; ++l) {
+        if (out.size() == count && distances[l] > out.front().bound) continue;
+        const ScreenedClip clip{distances[l], group.ids[first + l], group.clips[first + l]};
+        if (out.size() == count && !before(clip, out.front())) continue;
+        if (!admit(clip)) continue;
+        out.push_back(clip);
+        std::push_heap(out.begin(), out.end(), before);
+        if (out.size() > count) {
+          std::pop_heap(out.begin(), out.end(), before);
+          out.pop_back();
+        }
+      }
+    }
+  }
+  std::sort_heap(out.begin(), out.end(), before);
+}
+
+void SegmentSummaries::NearestByFeatureProfile(
+    std::span<const FeaturePoint> query, std::size_t count,
+    const std::function<bool(const ScreenedClip&)>& admit, std::vector<ScreenedClip>& out) const {
+  out.clear();
+  if (query.empty()) return;
+  NearestByProfile<true>(ProfileOf(query, FeatureCoordinate), &Group::feature_profiles, count,
+                         admit, out);
+}
+
+void SegmentSummaries::NearestBySymbolProfile(std::span<const Symbol> query, std::size_t count,
+                                              const std::function<bool(const ScreenedClip&)>& admit,
+                                              std::vector<ScreenedClip>& out) const {
+  out.clear();
+  if (query.empty()) return;
+  NearestByProfile<false>(ProfileOf(query, SymbolCoordinate), &Group::symbol_profiles, count, admit,
+                          out);
 }
 
 }  // namespace motionq::search::internal

@@ -16,6 +16,14 @@
 // prefix and suffix boxes of runs of segments, built per block (van Herk and Gil-Werman's
 // sliding extrema).
 //
+// The blocks also keep each clip's profiles for the approximate search: the mean point of each
+// of kProfileSlices slices of normalised time, of the features and of the symbols (each body
+// part 1 where active, 0 where not). The distance between two profiles, the mean over slices
+// of the distance between their points (Euclidean for features, L1 for symbols, as DTW's local
+// costs), estimates the DTW distance without aligning anything: no bound, but a shortlist of
+// the clips nearest by it holds most of the nearest by DTW (recall measured in
+// bench/README.md).
+//
 // Not synchronised: the bounds may be computed concurrently; Add/Remove/Clear need exclusion.
 // A bound pass may split its blocks over `threads` threads of a WorkerPool.
 #ifndef MOTIONQ_SEARCH_INTERNAL_SEGMENT_SUMMARIES_H_
@@ -23,6 +31,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -37,7 +46,8 @@
 namespace motionq::search::internal {
 
 struct ScreenedClip {
-  float bound = 0;  // lower bound of the normalised DTW distance
+  // A lower bound of the normalised DTW distance, or a profile distance (not a bound).
+  float bound = 0;
   std::int64_t id = 0;
   const IndexedClipInfo* clip = nullptr;  // the entry Add was given
 };
@@ -49,6 +59,11 @@ class SegmentSummaries {
   static constexpr int kLanes = 16;  // clips per block
   // Group g holds clips of kGroupLength[g] windows or more (group 0: single windows).
   static constexpr int kGroups = 18;
+  static constexpr int kProfileSlices = 8;
+  // A profile's coordinates in fixed point, kProfileScale units per unit (the slice means of
+  // z-scores and of 0/1 parts lose nothing a ranking would see), clamped to 16 bits.
+  static constexpr float kProfileScale = 256;
+  using Profile = std::array<std::array<std::int16_t, 3>, kProfileSlices>;
 
   // Summarises `clip`, replacing an entry with the same id, and keeps its address (not owned; it
   // must stay valid until the entry is removed or replaced) for the bounds to return. A clip
@@ -69,6 +84,17 @@ class SegmentSummaries {
   void SymbolBounds(std::span<const Symbol> query, double band_fraction,
                     std::vector<ScreenedClip>& out, WorkerPool& pool, int threads) const;
 
+  // The `count` stored clips nearest the query by profile distance among those `admit` accepts
+  // (asked only of clips that would enter the shortlist), as (profile distance, id, entry)
+  // sorted by (distance, id), written to `out`. A clip stored without symbols has a symbol
+  // profile of zeros.
+  void NearestByFeatureProfile(std::span<const FeaturePoint> query, std::size_t count,
+                               const std::function<bool(const ScreenedClip&)>& admit,
+                               std::vector<ScreenedClip>& out) const;
+  void NearestBySymbolProfile(std::span<const Symbol> query, std::size_t count,
+                              const std::function<bool(const ScreenedClip&)>& admit,
+                              std::vector<ScreenedClip>& out) const;
+
  private:
   // One block of kLanes clips. Empty segments and padding lanes hold empty boxes (lo > hi),
   // which a union ignores, and no symbol bits.
@@ -80,8 +106,14 @@ class SegmentSummaries {
     std::uint8_t symbols[kSegments][kLanes];
     float length[kLanes];  // windows in the clip
   };
+  // The profiles of a block's clips, apart from the block so that a shortlist pass streams them.
+  struct ProfileBlock {
+    std::int16_t mean[kProfileSlices][3][kLanes];
+  };
   struct Group {
     std::vector<Block, motionq::internal::CacheLineAllocator<Block>> blocks;
+    std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>> feature_profiles,
+        symbol_profiles;
     // The clips in lane order; their ids beside them, so that the bound passes (and the search's
     // sort by bound and id) read no entry.
     std::vector<std::int64_t> ids;
@@ -98,7 +130,15 @@ class SegmentSummaries {
   template <typename BlockBounds>
   void BoundEveryBlock(std::vector<ScreenedClip>& out, WorkerPool& pool, int threads,
                        const BlockBounds& block_bounds) const;
-  static void ClearLane(Block& block, std::size_t lane);
+  // NearestBy*Profile over one of the blocks' profiles.
+  template <bool kEuclidean>
+  void NearestByProfile(
+      const Profile& query,
+      std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>> Group::*
+          profiles,
+      std::size_t count, const std::function<bool(const ScreenedClip&)>& admit,
+      std::vector<ScreenedClip>& out) const;
+  static void ClearLane(Group& group, std::size_t lane);
   void WriteLane(Group& group, std::size_t lane, std::span<const FeaturePoint> features,
                  std::span<const Symbol> symbols);
   void CopyLane(Group& group, std::size_t from, std::size_t to);

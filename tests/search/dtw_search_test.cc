@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -125,30 +126,81 @@ TEST(DtwSearchTest, ExactSearchEqualsBruteForce) {
                                 stats.abandoned + stats.computed);
 }
 
-TEST(DtwSearchTest, ApproximateSearchRanksItsHistogramCandidatesByDtw) {
+// Clips that hold one point throughout have that point as every profile slice's mean, so the
+// shortlist is the clips whose point is nearest the query's.
+TEST(DtwSearchTest, ApproximateSearchRanksTheClipsNearestByProfileByDtw) {
   std::mt19937_64 random(22);
-  std::vector<IndexedClipInfo> clips = RandomClips(random, 200);
-  for (IndexedClipInfo& clip : clips) {
-    clip.histogram = {};
-    clip.histogram[clip.clip_id % kSymbolCount] = 1;
+  std::uniform_real_distribution<float> coordinate(-1, 1);
+  const auto random_point = [&] {
+    return FeaturePoint{coordinate(random), coordinate(random), coordinate(random)};
+  };
+  std::vector<IndexedClipInfo> clips;
+  for (int id = 1; id <= 300; ++id) {
+    IndexedClipInfo clip;
+    clip.clip_id = id;
+    clip.features.assign(RandomLength(random), random_point());
+    clip.symbols.assign(clip.features.size(), Symbol::kNull);
+    clips.push_back(std::move(clip));
   }
   ClipIndex index;
   index.Reset(1, clips);
-  SearchQuery query;
-  query.histogram[3] = 1;  // candidates: the clips whose id is 3 mod 8, at histogram distance 0
-  query.features = clips[0].features;
-  SearchOptions options;
-  options.k = 5;
-  options.metric = HistogramMetric::kL1;
-  options.candidates = 20;
-  auto hits = index.Search(query, options);
-  ASSERT_TRUE(hits.ok());
-  std::vector<IndexedClipInfo> candidates;
-  for (const IndexedClipInfo& clip : clips) {
-    if (clip.clip_id % kSymbolCount == 3 && candidates.size() < 20) candidates.push_back(clip);
+  // Removals (the last clip of a block moves into the gap) and replacements, mirrored in `clips`.
+  for (int id = 7; id <= 300; id += 13) {
+    ASSERT_TRUE(index.Remove(id));
+    clips[id - 1].features.clear();
   }
-  ExpectSame(*hits, BruteForce(candidates, query, options));
-  for (const SearchHit& hit : *hits) EXPECT_EQ(hit.histogram_distance, 0.0);
+  for (int id = 11; id <= 300; id += 17) {
+    if (clips[id - 1].features.empty()) continue;
+    clips[id - 1].features.assign(RandomLength(random), random_point());
+    clips[id - 1].symbols.assign(clips[id - 1].features.size(), Symbol::kNull);
+    index.Upsert(clips[id - 1]);
+  }
+  std::erase_if(clips, [](const IndexedClipInfo& clip) { return clip.features.empty(); });
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    const FeaturePoint point = random_point();
+    const std::vector<FeaturePoint> features(RandomLength(random), point);
+    SearchQuery query;
+    query.features = features;
+    SearchOptions options;
+    options.k = 5;
+    options.candidates = 20;
+    auto hits = index.Search(query, options);
+    ASSERT_TRUE(hits.ok());
+    std::vector<IndexedClipInfo> shortlist = clips;
+    const auto gap = [&](const IndexedClipInfo& clip) {
+      double squared = 0;
+      for (int d = 0; d < 3; ++d) squared += std::pow(clip.features[0][d] - point[d], 2);
+      return squared;
+    };
+    std::sort(shortlist.begin(), shortlist.end(),
+              [&](const auto& a, const auto& b) { return gap(a) < gap(b); });
+    shortlist.resize(options.candidates);
+    ExpectSame(*hits, BruteForce(shortlist, query, options));
+  }
+}
+
+// A shortlist as long as the database ranks every clip: the exact answer, filter and exclusion
+// included.
+TEST(DtwSearchTest, ApproximateSearchOverEveryClipIsExact) {
+  std::mt19937_64 random(23);
+  const std::vector<IndexedClipInfo> clips = RandomClips(random, 300);
+  ClipIndex index;
+  index.Reset(1, clips);
+  for (const Rerank rerank : {Rerank::kDtwFeatures, Rerank::kDtwSymbols}) {
+    for (int repeat = 0; repeat < 10; ++repeat) {
+      const IndexedClipInfo& source = clips[random() % clips.size()];
+      SearchQuery query{source.histogram, source.features, source.symbols};
+      SearchOptions options;
+      options.k = 7;
+      options.rerank = rerank;
+      options.candidates = 300;
+      options.exclude = source.clip_id;
+      if (repeat % 2 == 1) options.filter.label = "walk";
+      auto hits = index.Search(query, options);
+      ASSERT_TRUE(hits.ok());
+      ExpectSame(*hits, BruteForce(clips, query, options));
+    }
+  }
 }
 
 TEST(DtwSearchTest, RejectsBadOptionsAndQueriesWithoutTheSequence) {

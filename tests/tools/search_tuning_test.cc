@@ -28,18 +28,21 @@ TEST(StratifiedFoldsTest, DealsEveryCategoryEvenlyOverTheFolds) {
   EXPECT_EQ(StratifiedFolds(truth, 3, 7), fold);
 }
 
-// Three pairs of clips, one of each category per pair. A pair shares its histogram, so the one
-// nearest clip by histogram is always the other category's; the features put every clip beside
-// its own category.
-std::vector<search::IndexedClipInfo> MisleadingHistograms(std::vector<int>* truth) {
+// Three pairs of clips, one of each category per pair. Category 0 holds a level throughout,
+// category 1 alternates one above and one below its pair's level: a pair shares its profile (the
+// means over slices of 4 windows), so the one nearest clip by profile is always the other
+// category's, while DTW puts every clip beside its own category.
+std::vector<search::IndexedClipInfo> MisleadingProfiles(std::vector<int>* truth) {
   std::vector<search::IndexedClipInfo> clips;
   for (int pair = 0; pair < 3; ++pair) {
     for (int category = 0; category < 2; ++category) {
       search::IndexedClipInfo clip;
       clip.clip_id = static_cast<std::int64_t>(clips.size());
-      clip.histogram[pair] = 1;
-      const float level = category * 5.0f + 0.01f * static_cast<float>(pair);
-      clip.features.assign(8, FeaturePoint{level, level, level});
+      const float level = 1 + 0.25f * static_cast<float>(pair);
+      for (int j = 0; j < 32; ++j) {
+        const float value = category == 0 ? level : level + (j % 2 == 0 ? 1.0f : -1.0f);
+        clip.features.push_back(FeaturePoint{value, value, value});
+      }
       clips.push_back(std::move(clip));
       truth->push_back(category);
     }
@@ -49,7 +52,7 @@ std::vector<search::IndexedClipInfo> MisleadingHistograms(std::vector<int>* trut
 
 TEST(TuneSearchTest, ScoresEverySettingAndChoosesByCrossValidation) {
   std::vector<int> truth;
-  const std::vector<search::IndexedClipInfo> clips = MisleadingHistograms(&truth);
+  const std::vector<search::IndexedClipInfo> clips = MisleadingProfiles(&truth);
   TuningOptions options;
   options.bands = {0.1, 0.3};
   options.candidate_counts = {1, 5};
@@ -82,7 +85,7 @@ TEST(TuneSearchTest, ScoresEverySettingAndChoosesByCrossValidation) {
 
 TEST(TuneSearchTest, RejectsNoBandsAndImpossibleFolds) {
   std::vector<int> truth;
-  const std::vector<search::IndexedClipInfo> clips = MisleadingHistograms(&truth);
+  const std::vector<search::IndexedClipInfo> clips = MisleadingProfiles(&truth);
   TuningOptions options;
   options.threads = 1;
   EXPECT_EQ(TuneSearch(clips, truth, {"low", "high"}, {}, options).status().code(),
