@@ -201,7 +201,6 @@ void RunSize(int size, const Flags& flags, const std::vector<FeatureMatrix>& sou
   for (int candidates : flags.candidates) {
     search::SearchOptions approximate = exact;
     approximate.candidates = candidates;
-    approximate.threads = 1;
     std::vector<double> approximate_latency;
     double recall1 = 0, recall10 = 0;
     for (std::size_t q = 0; q < queries.size(); ++q) {

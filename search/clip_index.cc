@@ -137,9 +137,11 @@ std::vector<SearchHit> ClipIndex::DtwSearch(const SearchQuery& query, const Sear
     // The nearest by profile distance, visited in that order (so the k-th distance falls early).
     const std::size_t shortlist = std::max(options.k, options.candidates);
     if (symbols) {
-      summaries_.NearestBySymbolProfile(query.symbols, shortlist, admitted, screened);
+      summaries_.NearestBySymbolProfile(query.symbols, shortlist, admitted, pool_, threads,
+                                        screened);
     } else {
-      summaries_.NearestByFeatureProfile(query.features, shortlist, admitted, screened);
+      summaries_.NearestByFeatureProfile(query.features, shortlist, admitted, pool_, threads,
+                                         screened);
     }
   } else {
     screened.reserve(summaries_.size());

@@ -471,40 +471,50 @@ void SegmentSummaries::Reserve(std::span<const IndexedClipInfo> clips) {
   where_.reserve(where_.size() + stored);
 }
 
-template <typename BlockBounds>
-void SegmentSummaries::BoundEveryBlock(std::vector<ScreenedClip>& out, WorkerPool& pool,
-                                       int threads, const BlockBounds& block_bounds) const {
+template <typename EachBlock>
+void SegmentSummaries::VisitEveryBlock(WorkerPool& pool, int threads,
+                                       const EachBlock& each_block) const {
   struct Take {
     int group;
     std::size_t first_block, end_block;
-    std::size_t group_at;  // where the group's first lane goes in `out`
   };
   std::vector<Take> takes;
-  std::size_t at = out.size();
   for (int g = 0; g < kGroups; ++g) {
-    const Group& group = groups_[g];
-    for (std::size_t b = 0; b < group.blocks.size(); b += kBlocksPerTake) {
-      takes.push_back({g, b, std::min(b + kBlocksPerTake, group.blocks.size()), at});
+    const std::size_t blocks = groups_[g].blocks.size();
+    for (std::size_t b = 0; b < blocks; b += kBlocksPerTake) {
+      takes.push_back({g, b, std::min(b + kBlocksPerTake, blocks)});
     }
-    at += group.ids.size();
   }
-  out.resize(at);
   std::atomic<std::size_t> next{0};
   const int parts = static_cast<int>(std::min<std::size_t>(std::max(1, threads), takes.size()));
   pool.Run(parts, [&](int part) {
     for (std::size_t t = next++; t < takes.size(); t = next++) {
-      const Take& take = takes[t];
-      const Group& group = groups_[take.group];
-      for (std::size_t b = take.first_block; b < take.end_block; ++b) {
-        float bounds[kLanes];
-        block_bounds(part, take.group, b, bounds);
-        const std::size_t first = b * kLanes;
-        const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - first);
-        ScreenedClip* to = out.data() + take.group_at + first;
-        for (std::size_t l = 0; l < lanes; ++l) {
-          to[l] = {bounds[l], group.ids[first + l], group.clips[first + l]};
-        }
+      for (std::size_t b = takes[t].first_block; b < takes[t].end_block; ++b) {
+        each_block(part, takes[t].group, b);
       }
+    }
+  });
+}
+
+template <typename BlockBounds>
+void SegmentSummaries::BoundEveryBlock(std::vector<ScreenedClip>& out, WorkerPool& pool,
+                                       int threads, const BlockBounds& block_bounds) const {
+  std::array<std::size_t, kGroups> group_at;  // where each group's first lane goes in `out`
+  std::size_t at = out.size();
+  for (int g = 0; g < kGroups; ++g) {
+    group_at[g] = at;
+    at += groups_[g].ids.size();
+  }
+  out.resize(at);
+  VisitEveryBlock(pool, threads, [&](int part, int g, std::size_t b) {
+    const Group& group = groups_[g];
+    float bounds[kLanes];
+    block_bounds(part, g, b, bounds);
+    const std::size_t first = b * kLanes;
+    const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - first);
+    ScreenedClip* to = out.data() + group_at[g] + first;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      to[l] = {bounds[l], group.ids[first + l], group.clips[first + l]};
     }
   });
 }
@@ -641,8 +651,8 @@ template <bool kEuclidean>
 void SegmentSummaries::NearestByProfile(
     const Profile& query,
     std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>> Group::*profiles,
-    std::size_t count, const std::function<bool(const ScreenedClip&)>& admit,
-    std::vector<ScreenedClip>& out) const {
+    std::size_t count, const std::function<bool(const ScreenedClip&)>& admit, WorkerPool& pool,
+    int threads, std::vector<ScreenedClip>& out) const {
   out.clear();
   if (count == 0) return;
   const auto before = [](const ScreenedClip& a, const ScreenedClip& b) {
@@ -651,47 +661,53 @@ void SegmentSummaries::NearestByProfile(
   const auto block_distances =
       KernelFor(FastestInstructionSet(), BlockProfileDistancesBaseline<kEuclidean>,
                 BlockProfileDistancesAvx2<kEuclidean>, BlockProfileDistancesAvx512<kEuclidean>);
-  // A max-heap of the nearest so far: most clips are turned away by one comparison.
-  out.reserve(count + 1);
-  for (const Group& group : groups_) {
-    for (std::size_t b = 0; b < (group.*profiles).size(); ++b) {
-      float distances[kLanes];
-      block_distances((group.*profiles)[b].mean, query, distances);
-      const std::size_t first = b * kLanes;
-      const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - first);
-      for (std::size_t l = 0; l < lanes; ++l) {
-        if (out.size() == count && distances[l] > out.front().bound) continue;
-        const ScreenedClip clip{distances[l], group.ids[first + l], group.clips[first + l]};
-        if (out.size() == count && !before(clip, out.front())) continue;
-        if (!admit(clip)) continue;
-        out.push_back(clip);
-        std::push_heap(out.begin(), out.end(), before);
-        if (out.size() > count) {
-          std::pop_heap(out.begin(), out.end(), before);
-          out.pop_back();
-        }
+  // Per thread, a max-heap of the nearest so far: most clips are turned away by one comparison.
+  std::vector<std::vector<ScreenedClip>> nearest(std::max(1, threads));
+  for (auto& heap : nearest) heap.reserve(count + 1);
+  VisitEveryBlock(pool, threads, [&](int part, int g, std::size_t b) {
+    const Group& group = groups_[g];
+    std::vector<ScreenedClip>& heap = nearest[part];
+    float distances[kLanes];
+    block_distances((group.*profiles)[b].mean, query, distances);
+    const std::size_t first = b * kLanes;
+    const std::size_t lanes = std::min<std::size_t>(kLanes, group.ids.size() - first);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      if (heap.size() == count && distances[l] > heap.front().bound) continue;
+      const ScreenedClip clip{distances[l], group.ids[first + l], group.clips[first + l]};
+      if (heap.size() == count && !before(clip, heap.front())) continue;
+      if (!admit(clip)) continue;
+      heap.push_back(clip);
+      std::push_heap(heap.begin(), heap.end(), before);
+      if (heap.size() > count) {
+        std::pop_heap(heap.begin(), heap.end(), before);
+        heap.pop_back();
       }
     }
-  }
-  std::sort_heap(out.begin(), out.end(), before);
+  });
+  for (const auto& heap : nearest) out.insert(out.end(), heap.begin(), heap.end());
+  const std::size_t kept = std::min(count, out.size());
+  std::partial_sort(out.begin(), out.begin() + kept, out.end(), before);
+  out.resize(kept);
 }
 
 void SegmentSummaries::NearestByFeatureProfile(
     std::span<const FeaturePoint> query, std::size_t count,
-    const std::function<bool(const ScreenedClip&)>& admit, std::vector<ScreenedClip>& out) const {
+    const std::function<bool(const ScreenedClip&)>& admit, WorkerPool& pool, int threads,
+    std::vector<ScreenedClip>& out) const {
   out.clear();
   if (query.empty()) return;
   NearestByProfile<true>(ProfileOf(query, FeatureCoordinate), &Group::feature_profiles, count,
-                         admit, out);
+                         admit, pool, threads, out);
 }
 
 void SegmentSummaries::NearestBySymbolProfile(std::span<const Symbol> query, std::size_t count,
                                               const std::function<bool(const ScreenedClip&)>& admit,
+                                              WorkerPool& pool, int threads,
                                               std::vector<ScreenedClip>& out) const {
   out.clear();
   if (query.empty()) return;
   NearestByProfile<false>(ProfileOf(query, SymbolCoordinate), &Group::symbol_profiles, count, admit,
-                          out);
+                          pool, threads, out);
 }
 
 }  // namespace motionq::search::internal

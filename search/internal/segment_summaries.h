@@ -84,16 +84,17 @@ class SegmentSummaries {
   void SymbolBounds(std::span<const Symbol> query, double band_fraction,
                     std::vector<ScreenedClip>& out, WorkerPool& pool, int threads) const;
 
-  // The `count` stored clips nearest the query by profile distance among those `admit` accepts
-  // (asked only of clips that would enter the shortlist), as (profile distance, id, entry)
-  // sorted by (distance, id), written to `out`. A clip stored without symbols has a symbol
-  // profile of zeros.
+  // The `count` stored clips nearest the query by profile distance among those `admit` accepts,
+  // as (profile distance, id, entry) sorted by (distance, id), written to `out`, on up to
+  // `threads` threads of `pool`. `admit` is asked only of clips that would enter a thread's
+  // shortlist, from those threads at once. A clip stored without symbols has a symbol profile
+  // of zeros.
   void NearestByFeatureProfile(std::span<const FeaturePoint> query, std::size_t count,
                                const std::function<bool(const ScreenedClip&)>& admit,
-                               std::vector<ScreenedClip>& out) const;
+                               WorkerPool& pool, int threads, std::vector<ScreenedClip>& out) const;
   void NearestBySymbolProfile(std::span<const Symbol> query, std::size_t count,
                               const std::function<bool(const ScreenedClip&)>& admit,
-                              std::vector<ScreenedClip>& out) const;
+                              WorkerPool& pool, int threads, std::vector<ScreenedClip>& out) const;
 
  private:
   // One block of kLanes clips. Empty segments and padding lanes hold empty boxes (lo > hi),
@@ -125,6 +126,10 @@ class SegmentSummaries {
   };
 
   static int GroupOf(int length);
+  // Calls each_block(part, group, block) for every block, on up to `threads` threads of `pool`;
+  // `part` (below `threads`) names the thread.
+  template <typename EachBlock>
+  void VisitEveryBlock(WorkerPool& pool, int threads, const EachBlock& each_block) const;
   // Appends every stored clip to `out` with the bound block_bounds(part, group, block, bounds)
   // writes for the lanes of its block; `part` (below `threads`) names the thread's scratch.
   template <typename BlockBounds>
@@ -136,8 +141,8 @@ class SegmentSummaries {
       const Profile& query,
       std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>> Group::*
           profiles,
-      std::size_t count, const std::function<bool(const ScreenedClip&)>& admit,
-      std::vector<ScreenedClip>& out) const;
+      std::size_t count, const std::function<bool(const ScreenedClip&)>& admit, WorkerPool& pool,
+      int threads, std::vector<ScreenedClip>& out) const;
   static void ClearLane(Group& group, std::size_t lane);
   void WriteLane(Group& group, std::size_t lane, std::span<const FeaturePoint> features,
                  std::span<const Symbol> symbols);
