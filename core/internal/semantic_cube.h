@@ -20,6 +20,12 @@ inline constexpr std::array<std::array<bool, 3>, kSymbolCount> kSymbolActivePart
     {true, true, true},     // TAL
 }};
 
+// A symbol as a point: 1 where body part `part` is active, 0 where not (their L1 distance is
+// SymbolPartDistance).
+inline float SymbolPartValue(Symbol symbol, int part) {
+  return kSymbolActiveParts[static_cast<int>(symbol)][part] ? 1.0f : 0.0f;
+}
+
 // Number of body parts in which two symbols differ (0..3).
 inline int SymbolPartDistance(Symbol a, Symbol b) {
   const auto& pa = kSymbolActiveParts[static_cast<int>(a)];

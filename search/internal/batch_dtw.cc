@@ -304,9 +304,7 @@ struct FeatureCoordinates {
   static float Coordinate(const FeaturePoint& p, int d) { return p[d]; }
 };
 struct SymbolCoordinates {
-  static float Coordinate(Symbol s, int d) {
-    return motionq::internal::kSymbolActiveParts[static_cast<int>(s)][d] ? 1.0f : 0.0f;
-  }
+  static float Coordinate(Symbol s, int d) { return motionq::internal::SymbolPartValue(s, d); }
 };
 
 template <bool kL1, typename T, typename Points, typename Point>

@@ -21,10 +21,6 @@ constexpr double kExactMargin = 1e-9;
 constexpr std::size_t kChunk = 16 * kBatchLanes;
 constexpr std::size_t kLookahead = 8;
 
-bool ScreenedBefore(const ScreenedClip& a, const ScreenedClip& b) {
-  return a.bound < b.bound || (a.bound == b.bound && a.id < b.id);
-}
-
 bool SummaryPrunes(float bound, double threshold) {
   return bound * (1 - kSummaryMargin) > threshold * (1 + kExactMargin);
 }

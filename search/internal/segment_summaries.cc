@@ -75,7 +75,7 @@ Profile ProfileOf(std::span<const Point> points, const Coordinate& coordinate) {
 
 float FeatureCoordinate(const FeaturePoint& point, int d) { return point[d]; }
 float SymbolCoordinate(Symbol symbol, int d) {
-  return motionq::internal::kSymbolActiveParts[static_cast<int>(symbol)][d] ? 1.0f : 0.0f;
+  return motionq::internal::SymbolPartValue(symbol, d);
 }
 
 // The profile distance of each lane of a block to the query's profile; inlined into a function
@@ -648,16 +648,12 @@ void SegmentSummaries::SymbolBounds(std::span<const Symbol> query, double band_f
 }
 
 template <bool kEuclidean>
-void SegmentSummaries::NearestByProfile(
-    const Profile& query,
-    std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>> Group::*profiles,
-    std::size_t count, const std::function<bool(const ScreenedClip&)>& admit, WorkerPool& pool,
-    int threads, std::vector<ScreenedClip>& out) const {
-  out.clear();
+void SegmentSummaries::NearestByProfile(const Profile& query, ProfileBlocks Group::*profiles,
+                                        std::size_t count,
+                                        const std::function<bool(const ScreenedClip&)>& admit,
+                                        WorkerPool& pool, int threads,
+                                        std::vector<ScreenedClip>& out) const {
   if (count == 0) return;
-  const auto before = [](const ScreenedClip& a, const ScreenedClip& b) {
-    return a.bound < b.bound || (a.bound == b.bound && a.id < b.id);
-  };
   const auto block_distances =
       KernelFor(FastestInstructionSet(), BlockProfileDistancesBaseline<kEuclidean>,
                 BlockProfileDistancesAvx2<kEuclidean>, BlockProfileDistancesAvx512<kEuclidean>);
@@ -674,19 +670,19 @@ void SegmentSummaries::NearestByProfile(
     for (std::size_t l = 0; l < lanes; ++l) {
       if (heap.size() == count && distances[l] > heap.front().bound) continue;
       const ScreenedClip clip{distances[l], group.ids[first + l], group.clips[first + l]};
-      if (heap.size() == count && !before(clip, heap.front())) continue;
+      if (heap.size() == count && !ScreenedBefore(clip, heap.front())) continue;
       if (!admit(clip)) continue;
       heap.push_back(clip);
-      std::push_heap(heap.begin(), heap.end(), before);
+      std::push_heap(heap.begin(), heap.end(), ScreenedBefore);
       if (heap.size() > count) {
-        std::pop_heap(heap.begin(), heap.end(), before);
+        std::pop_heap(heap.begin(), heap.end(), ScreenedBefore);
         heap.pop_back();
       }
     }
   });
   for (const auto& heap : nearest) out.insert(out.end(), heap.begin(), heap.end());
   const std::size_t kept = std::min(count, out.size());
-  std::partial_sort(out.begin(), out.begin() + kept, out.end(), before);
+  std::partial_sort(out.begin(), out.begin() + kept, out.end(), ScreenedBefore);
   out.resize(kept);
 }
 

@@ -16,7 +16,7 @@
 // prefix and suffix boxes of runs of segments, built per block (van Herk and Gil-Werman's
 // sliding extrema).
 //
-// The blocks also keep each clip's profiles for the approximate search: the mean point of each
+// Beside the blocks lie each clip's profiles for the approximate search: the mean point of each
 // of kProfileSlices slices of normalised time, of the features and of the symbols (each body
 // part 1 where active, 0 where not). The distance between two profiles, the mean over slices
 // of the distance between their points (Euclidean for features, L1 for symbols, as DTW's local
@@ -51,6 +51,11 @@ struct ScreenedClip {
   std::int64_t id = 0;
   const IndexedClipInfo* clip = nullptr;  // the entry Add was given
 };
+
+// The order screened clips are visited in: by bound, ties by id.
+inline bool ScreenedBefore(const ScreenedClip& a, const ScreenedClip& b) {
+  return a.bound < b.bound || (a.bound == b.bound && a.id < b.id);
+}
 
 class SegmentSummaries {
  public:
@@ -111,10 +116,11 @@ class SegmentSummaries {
   struct ProfileBlock {
     std::int16_t mean[kProfileSlices][3][kLanes];
   };
+  using ProfileBlocks =
+      std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>>;
   struct Group {
     std::vector<Block, motionq::internal::CacheLineAllocator<Block>> blocks;
-    std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>> feature_profiles,
-        symbol_profiles;
+    ProfileBlocks feature_profiles, symbol_profiles;
     // The clips in lane order; their ids beside them, so that the bound passes (and the search's
     // sort by bound and id) read no entry.
     std::vector<std::int64_t> ids;
@@ -137,12 +143,9 @@ class SegmentSummaries {
                        const BlockBounds& block_bounds) const;
   // NearestBy*Profile over one of the blocks' profiles.
   template <bool kEuclidean>
-  void NearestByProfile(
-      const Profile& query,
-      std::vector<ProfileBlock, motionq::internal::CacheLineAllocator<ProfileBlock>> Group::*
-          profiles,
-      std::size_t count, const std::function<bool(const ScreenedClip&)>& admit, WorkerPool& pool,
-      int threads, std::vector<ScreenedClip>& out) const;
+  void NearestByProfile(const Profile& query, ProfileBlocks Group::*profiles, std::size_t count,
+                        const std::function<bool(const ScreenedClip&)>& admit, WorkerPool& pool,
+                        int threads, std::vector<ScreenedClip>& out) const;
   static void ClearLane(Group& group, std::size_t lane);
   void WriteLane(Group& group, std::size_t lane, std::span<const FeaturePoint> features,
                  std::span<const Symbol> symbols);
